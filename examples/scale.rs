@@ -72,7 +72,9 @@ fn main() {
         .map(|s| s.parse().expect("--sizes a,b,c"))
         .collect();
     let solver = match flag("--lp-solver").as_deref() {
-        None | Some("clarabel") => LpSolver::Clarabel,
+        None => LpSolver::default(),
+        Some("native") => LpSolver::Native,
+        Some("clarabel") => LpSolver::Clarabel,
         Some("microlp") => LpSolver::Microlp,
         #[cfg(feature = "highs")]
         Some("highs") => LpSolver::Highs,

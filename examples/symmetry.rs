@@ -60,10 +60,10 @@ fn main() {
     let collection = load_collection(&folder, &LoadOptions::default()).expect("collection reads");
     let options = RunOptions::default().with_points(points);
     let (shapes, label_names) = prepare(&collection, &options);
-    let straight = match_pairs(&shapes, false, &NoProgress).maps;
+    let straight = match_pairs(&shapes, &options, &NoProgress).maps;
     let symmetry: Vec<ContourMap> = shapes
         .iter()
-        .map(|s| reflection_symmetry(&s.signal))
+        .map(|s| reflection_symmetry(&s.signal.curvature()))
         .collect();
     let n = shapes.len();
     let metrics: Vec<Metric> = shapes

@@ -1,6 +1,6 @@
 //! `MapCollection`: the maps between the shapes of a collection, and building it by cyclic DTW.
 
-use crate::dtw::CyclicDtw;
+use crate::dtw::{CyclicDtw, Sample};
 use crate::{ContourMap, Error, Result};
 use rayon::prelude::*;
 
@@ -126,18 +126,20 @@ pub struct PairwiseMaps {
 /// n(n − 1)/2 cyclic alignments; see [`crate::dtw::align_cyclic`]. The result does not depend
 /// on the number of threads.
 pub fn pairwise_dtw(signals: &[Vec<f64>], on_pair: &(dyn Fn() + Sync)) -> PairwiseMaps {
-    pairwise_dtw_with(signals, false, on_pair)
+    pairwise_dtw_with(signals, false, 0.0, on_pair)
 }
 
 /// [`pairwise_dtw`], optionally also aligning each target's mirror image and keeping the
-/// cheaper orientation (`reflections`), so maps may reverse orientation.
+/// cheaper orientation (`reflections`), so maps may reverse orientation, and with a DTW step
+/// penalty (`step_penalty`, see [`CyclicDtw::with_step_penalty`]).
 ///
 /// A mirrored outline, re-oriented counter-clockwise, runs backwards with the same curvature,
 /// so its signal is the target's read in reverse; a path found against it is turned back into
 /// indices of the target, giving an orientation-reversing map. Straight wins ties.
-pub fn pairwise_dtw_with(
-    signals: &[Vec<f64>],
+pub fn pairwise_dtw_with<S: Sample>(
+    signals: &[Vec<S>],
     reflections: bool,
+    step_penalty: f64,
     on_pair: &(dyn Fn() + Sync),
 ) -> PairwiseMaps {
     let n = signals.len();
@@ -146,28 +148,31 @@ pub fn pairwise_dtw_with(
         .collect();
     let aligned: Vec<_> = pairs
         .par_iter()
-        .map_init(CyclicDtw::new, |dtw, &(i, j)| {
-            let straight = dtw.align(&signals[i], &signals[j]);
-            let best = if reflections {
-                let reversed: Vec<f64> = signals[j].iter().rev().copied().collect();
-                let mirrored = dtw.align(&signals[i], &reversed);
-                if mirrored.cost < straight.cost {
-                    let (forward, backward) = mirrored.maps();
-                    let m = signals[j].len() as u32;
-                    let forward =
-                        ContourMap::new(forward.image().iter().map(|&q| m - 1 - q).collect());
-                    let backward =
-                        ContourMap::new((0..m).map(|q| backward.apply(m - 1 - q)).collect());
-                    (mirrored.cost, (forward, backward))
+        .map_init(
+            || CyclicDtw::new().with_step_penalty(step_penalty),
+            |dtw, &(i, j)| {
+                let straight = dtw.align(&signals[i], &signals[j]);
+                let best = if reflections {
+                    let reversed: Vec<S> = signals[j].iter().rev().copied().collect();
+                    let mirrored = dtw.align(&signals[i], &reversed);
+                    if mirrored.cost < straight.cost {
+                        let (forward, backward) = mirrored.maps();
+                        let m = signals[j].len() as u32;
+                        let forward =
+                            ContourMap::new(forward.image().iter().map(|&q| m - 1 - q).collect());
+                        let backward =
+                            ContourMap::new((0..m).map(|q| backward.apply(m - 1 - q)).collect());
+                        (mirrored.cost, (forward, backward))
+                    } else {
+                        (straight.cost, straight.maps())
+                    }
                 } else {
                     (straight.cost, straight.maps())
-                }
-            } else {
-                (straight.cost, straight.maps())
-            };
-            on_pair();
-            best
-        })
+                };
+                on_pair();
+                best
+            },
+        )
         .collect();
     let mut maps = MapCollection::new(signals.iter().map(Vec::len).collect());
     let mut costs = vec![0.0; n * n];
@@ -204,7 +209,7 @@ mod tests {
         let a = vec![0.0, 1.0, 5.0, 2.0, 3.0, 7.0, 4.0];
         let b: Vec<f64> = a.iter().rev().copied().collect();
         let c = a.clone();
-        let p = pairwise_dtw_with(&[a.clone(), b, c], true, &|| {});
+        let p = pairwise_dtw_with(&[a.clone(), b, c], true, 0.0, &|| {});
         assert_eq!(p.costs[1], 0.0);
         let ab = p.maps.get(0, 1).unwrap();
         for i in 0..7u32 {

@@ -31,6 +31,7 @@ pub mod curvature;
 pub mod dtw;
 pub mod error;
 pub mod eval;
+pub mod features;
 pub mod interop;
 pub mod io;
 pub mod map;

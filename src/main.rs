@@ -5,6 +5,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::consistency::Method;
 use contourmaps::eval::evaluate;
+use contourmaps::features::Features;
 use contourmaps::interop::{read_maps, read_points_folder};
 use contourmaps::io::{load_collection, Collection, LoadOptions};
 use contourmaps::output::{
@@ -62,6 +63,30 @@ struct InputArgs {
     /// that mix mirrored specimens); maps may then reverse orientation.
     #[arg(long)]
     reflections: bool,
+    /// The signal DTW aligns: the paper's curvature, or curvature at three scales.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Curvature)]
+    features: FeaturesArg,
+    /// DTW step penalty: added to every cell of a warping path (in units of curvature ×
+    /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
+    #[arg(long, default_value_t = pipeline::DEFAULT_STEP_PENALTY)]
+    step_penalty: f64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FeaturesArg {
+    /// Curvature smoothed at --smoothing (the paper).
+    Curvature,
+    /// Curvature at --smoothing, 4x and 16x it, compared by the L1 distance.
+    Multiscale,
+}
+
+impl FeaturesArg {
+    fn features(self) -> Features {
+        match self {
+            FeaturesArg::Curvature => Features::Curvature,
+            FeaturesArg::Multiscale => Features::MultiScale,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -73,7 +98,7 @@ struct OptimizeArgs {
     #[arg(long, default_value_t = 1e-3)]
     threshold: f64,
     /// LP backend for Problem 2.
-    #[arg(long, value_enum, default_value_t = Solver::Clarabel)]
+    #[arg(long, value_enum, default_value_t = Solver::Native)]
     lp_solver: Solver,
     /// Solve the LP by constraint generation (same optimum; faster with microlp, slower with
     /// clarabel).
@@ -187,7 +212,9 @@ struct CompareArgs {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Solver {
-    /// Pure-Rust interior point (the default).
+    /// The crate's own interior point for this LP (the default; pure Rust).
+    Native,
+    /// Pure-Rust interior point through good_lp.
     Clarabel,
     /// Pure-Rust simplex: a vertex of the optimal face; slow past ~30 shapes.
     Microlp,
@@ -205,6 +232,9 @@ enum MethodArg {
     CycleSum,
     /// The paper: Algorithm 1 with the LP of Problem 2.
     Lp,
+    /// Algorithm 1, keeping a rerouted map only when it agrees better than the old one with
+    /// the two-step routes through every other shape.
+    LpConsensus,
 }
 
 impl MethodArg {
@@ -214,6 +244,7 @@ impl MethodArg {
             MethodArg::Charpiat => Method::Charpiat,
             MethodArg::CycleSum => Method::CycleSum,
             MethodArg::Lp => Method::Lp,
+            MethodArg::LpConsensus => Method::LpConsensus,
         }
     }
 }
@@ -228,6 +259,7 @@ fn parse_pair(text: &str) -> Result<(String, String), String> {
 impl OptimizeArgs {
     fn improve_options(&self) -> Result<ImproveOptions> {
         let solver = match self.lp_solver {
+            Solver::Native => LpSolver::Native,
             Solver::Clarabel => LpSolver::Clarabel,
             Solver::Microlp => LpSolver::Microlp,
             #[cfg(feature = "highs")]
@@ -261,6 +293,8 @@ impl InputArgs {
             .with_points(self.points)
             .with_smoothing(self.smoothing)
             .with_reflections(self.reflections)
+            .with_features(self.features.features())
+            .with_step_penalty(self.step_penalty)
     }
 
     /// Reads the collection, reporting skipped files on stderr.
@@ -392,7 +426,7 @@ fn maps(args: &MapsArgs) -> Result<()> {
     let staging = stage(&args.out)?;
     let (collection, _) = args.input.load()?;
     let (shapes, _) = pipeline::prepare(&collection, &options);
-    let pairwise = pipeline::match_pairs(&shapes, options.reflections, &Bars::new());
+    let pairwise = pipeline::match_pairs(&shapes, &options, &Bars::new());
     write_matching(&shapes, &pairwise, &staging)?;
     staging.commit()?;
     eprintln!(

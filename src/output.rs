@@ -320,7 +320,13 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
         "usage.csv",
         &csv_bytes(&["source", "target", "uses"], rows)?,
     )?;
-    let order = crate::structure::seriate(n, &uses);
+    // Seriated by the original maps' distortion (see `crate::structure` for why not by usage).
+    let points: Vec<&[nalgebra::Point2<f64>]> = result
+        .shapes
+        .iter()
+        .map(|s| s.shape.points.as_slice())
+        .collect();
+    let order = crate::structure::collection_order(&points, &result.initial);
     let rows = order
         .iter()
         .enumerate()
@@ -353,6 +359,8 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
         landmark_error: both(|a| a.landmark),
         options: serde_json::json!({
             "smoothing": result.options.smoothing,
+            "features": result.options.features.name(),
+            "step_penalty": result.options.step_penalty,
             "reflections": result.options.reflections,
             "max_iterations": result.options.improve.max_iterations,
             "consistency_threshold": result.options.improve.consistency_threshold,

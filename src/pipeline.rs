@@ -2,8 +2,9 @@
 
 use crate::collection::pairwise_dtw_with;
 use crate::consistency::{improve_with, ImproveOptions, Improvement, Method, Observer};
-use crate::curvature::{curvature, DEFAULT_SMOOTHING};
+use crate::curvature::DEFAULT_SMOOTHING;
 use crate::eval::{evaluate, Accuracy, Truth};
+use crate::features::{Features, Signal};
 use crate::io::Collection;
 use crate::{resample, Error, MapCollection, Metric, PairwiseMaps, Result, Shape};
 use std::time::Instant;
@@ -12,6 +13,11 @@ use std::time::Instant;
 pub const MIN_POINTS: usize = 8;
 /// Most points per shape a run accepts: DTW tables grow with the square of it.
 pub const MAX_POINTS: usize = 8192;
+
+/// The default DTW step penalty: chosen on warped MPEG-7 collections and confirmed on 24
+/// held-out ones (docs/quality.md), where it cut the final maps' mean landmark error from
+/// 0.045 (plain DTW, the paper) to 0.027 at 256 points.
+pub const DEFAULT_STEP_PENALTY: f64 = 2.0;
 
 /// Settings of a whole run.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +43,16 @@ pub struct RunOptions {
     ///
     /// Default value: false.
     pub reflections: bool,
+    /// The signal DTW aligns.
+    ///
+    /// Default value: [`Features::Curvature`] (the paper).
+    pub features: Features,
+    /// DTW step penalty λ, in the signal's units (curvature · perimeter / 2π): every cell of
+    /// a warping path costs λ more, λ/2 per non-diagonal step (see [`crate::dtw`]). 0 is the
+    /// paper's plain DTW.
+    ///
+    /// Default value: [`DEFAULT_STEP_PENALTY`] (2).
+    pub step_penalty: f64,
 }
 
 impl Default for RunOptions {
@@ -47,6 +63,8 @@ impl Default for RunOptions {
             improve: ImproveOptions::default(),
             method: Method::default(),
             reflections: false,
+            features: Features::default(),
+            step_penalty: DEFAULT_STEP_PENALTY,
         }
     }
 }
@@ -70,6 +88,18 @@ impl RunOptions {
         self
     }
 
+    /// Sets [`RunOptions::features`].
+    pub fn with_features(mut self, value: Features) -> Self {
+        self.features = value;
+        self
+    }
+
+    /// Sets [`RunOptions::step_penalty`].
+    pub fn with_step_penalty(mut self, value: f64) -> Self {
+        self.step_penalty = value;
+        self
+    }
+
     /// Sets [`RunOptions::method`].
     pub fn with_method(mut self, value: Method) -> Self {
         self.method = value;
@@ -86,12 +116,18 @@ impl RunOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for points outside [`MIN_POINTS`]..=[`MAX_POINTS`] or a
-    /// smoothing outside [0, 0.25].
+    /// smoothing outside [0, 0.25], or a negative or infinite step penalty.
     pub fn validate(&self) -> Result<()> {
         if !(MIN_POINTS..=MAX_POINTS).contains(&self.points) {
             return Err(Error::InvalidOption {
                 name: "--points",
                 reason: format!("{} is outside {MIN_POINTS}..={MAX_POINTS}", self.points),
+            });
+        }
+        if !(self.step_penalty.is_finite() && self.step_penalty >= 0.0) {
+            return Err(Error::InvalidOption {
+                name: "--step-penalty",
+                reason: format!("{} is not a finite value ≥ 0", self.step_penalty),
             });
         }
         if !(0.0..=0.25).contains(&self.smoothing) {
@@ -125,8 +161,8 @@ pub struct PreparedShape {
     pub name: String,
     /// The resampled outline.
     pub shape: Shape,
-    /// The feature signal DTW aligns (scale-invariant curvature).
-    pub signal: Vec<f64>,
+    /// The feature signal DTW aligns (scale-invariant curvature, at one or several scales).
+    pub signal: Signal,
     /// Ground truth on the resampled points.
     pub truth: Truth,
 }
@@ -182,7 +218,7 @@ pub fn prepare(collection: &Collection, options: &RunOptions) -> (Vec<PreparedSh
         .iter()
         .map(|input| {
             let shape = resample(&input.contour, options.points);
-            let signal = curvature(&shape, options.smoothing);
+            let signal = Signal::of(&shape, options.features, options.smoothing);
             let truth = Truth::from_annotations(
                 &shape.points,
                 input.labels.as_deref(),
@@ -235,7 +271,7 @@ pub fn run(
     let (shapes, label_names) = prepare(collection, options);
     let prepare_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let initial = match_pairs(&shapes, options.reflections, progress);
+    let initial = match_pairs(&shapes, options, progress);
     let dtw_seconds = start.elapsed().as_secs_f64();
     let mut result = improve_maps(
         shapes,
@@ -250,16 +286,28 @@ pub fn run(
     Ok(result)
 }
 
-/// Cyclic DTW between every pair of prepared shapes.
+/// Cyclic DTW between every pair of prepared shapes, with [`RunOptions::reflections`] and
+/// [`RunOptions::step_penalty`].
 pub fn match_pairs(
     shapes: &[PreparedShape],
-    reflections: bool,
+    options: &RunOptions,
     progress: &dyn Progress,
 ) -> PairwiseMaps {
     let n = shapes.len() as u64;
     progress.start("pairwise DTW", n * n.saturating_sub(1) / 2);
-    let signals: Vec<Vec<f64>> = shapes.iter().map(|s| s.signal.clone()).collect();
-    let maps = pairwise_dtw_with(&signals, reflections, &|| progress.advance(1));
+    let on_pair = || progress.advance(1);
+    let (reflections, penalty) = (options.reflections, options.step_penalty);
+    let scalar: Option<Vec<Vec<f64>>> = shapes
+        .iter()
+        .map(|s| s.signal.as_curvature().map(<[f64]>::to_vec))
+        .collect();
+    let maps = match scalar {
+        Some(signals) => pairwise_dtw_with(&signals, reflections, penalty, &on_pair),
+        None => {
+            let signals: Vec<_> = shapes.iter().map(|s| s.signal.to_multi_scale()).collect();
+            pairwise_dtw_with(&signals, reflections, penalty, &on_pair)
+        }
+    };
     progress.finish();
     maps
 }
@@ -358,7 +406,7 @@ pub fn shapes_from_points(
                     perimeter: contour.perimeter(),
                     points,
                 },
-                signal: Vec::new(),
+                signal: Signal::Curvature(Vec::new()),
                 truth,
             })
         })
@@ -388,7 +436,7 @@ pub fn compare(
 ) -> Result<Vec<Comparison>> {
     options.validate()?;
     let (shapes, label_names) = prepare(collection, options);
-    let initial = match_pairs(&shapes, options.reflections, progress);
+    let initial = match_pairs(&shapes, options, progress);
     Method::ALL
         .iter()
         .map(|&method| {

@@ -1,10 +1,36 @@
-//! The structure of a collection read from how its final maps use the original ones: the
-//! graph of the most-used maps and a seriation of the shapes (the paper's Fig. 7c recovers a
-//! morph sequence's frame order this way).
+//! The structure of a collection read from its maps: the graph of the most-used original maps
+//! (the paper's Fig. 7c) and a seriation of the shapes (`order.csv`), which for a morph
+//! sequence recovers the frame order.
+//!
+//! # Why the order is not read off the usage counts alone
+//!
+//! The paper (section 5.3) recovers the elephant-to-horse morph's order from usage because
+//! its initial maps degrade with frame distance: the LP makes maps between remote frames
+//! expensive, so the final maps between them are composed through neighbouring frames and the
+//! most-used maps form the chain of frames. Curvature DTW on 2D outlines is better behaved:
+//! on `data/morph` and on morphs between MPEG-7 outlines, maps between remote frames are about
+//! as good as between neighbours, the LP's costs are small and nearly flat, and the shortest
+//! paths settle on a tree through a few hub frames. Measured on `data/morph` and on 71 linear
+//! morphs between MPEG-7 outlines of different classes (12–20 frames; the `survey` of
+//! `tests/morph_order.rs`), the maximum spanning tree of the usage graph — this module's
+//! earlier `order.csv` — never was a chain (every tree had a shape of degree 3 or more,
+//! `data/morph`'s one of degree 7), only about half of its edges joined neighbouring frames, and
+//! it recovered none of the 72 orders. In a prototype on the first 28 morphs, spectral
+//! seriation of the usage counts, of the first LP's costs c_e or of each edge's mean cycle error
+//! recovered none either.
+//!
+//! What does grow steadily with frame distance is how much each *original* map has to distort
+//! to match its two shapes. [`map_distances`] measures that for every map, and [`seriate`]
+//! orders the shapes by spectral seriation of those distances (the Fiedler vector of a
+//! similarity Laplacian, refined by local search). `data/morph` comes back in frame order at
+//! 32 to 256 points; of the 71 MPEG-7 morphs, 62 at 64 points, 69 at 96 (the other two with
+//! one adjacent pair near an end swapped) and all 71 at 128 and 256. In the paper's regime the same measure sees what usage relies on: a bad map between
+//! remote frames misaligns features, so its distortion is large too. Usage stays in the
+//! output as the paper's Fig. 7c (`usage.csv`, `usage.dot`, `plots/usage_graph.png`).
 
-use nalgebra::DMatrix;
-use petgraph::algo::min_spanning_tree;
-use petgraph::data::Element;
+use crate::curvature::{curvature, DEFAULT_SMOOTHING};
+use crate::{MapCollection, Shape};
+use nalgebra::{DMatrix, Point2, SymmetricEigen};
 use petgraph::dot::{Config, Dot};
 use petgraph::graph::UnGraph;
 
@@ -19,111 +45,287 @@ fn symmetric_usage(n: usize, uses: &[usize]) -> DMatrix<f64> {
     })
 }
 
-/// The shapes in seriated order, read off the maximum spanning tree of the symmetric usage
-/// graph (weights uses(m_ij) + uses(m_ji)): the tree's longest path gives the order, and
-/// shapes off that path are placed just before the path shape they hang from. For a morph,
-/// where the final maps mostly use maps between neighbouring frames, the tree is the chain of
-/// frames and the order is the frame order (up to reversal; each path is read from its end with
-/// the lower shape number). Disconnected parts follow each other by their first shape.
+/// The shapes' points centred on their mean and scaled to unit norm, as complex numbers
+/// (re, im); `None` for a shape whose points all coincide.
+fn normalised(points: &[Point2<f64>]) -> Option<Vec<(f64, f64)>> {
+    let n = points.len().max(1) as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p.x / n, y + p.y / n));
+    let centred: Vec<(f64, f64)> = points.iter().map(|p| (p.x - mx, p.y - my)).collect();
+    let norm = centred
+        .iter()
+        .map(|(x, y)| x * x + y * y)
+        .sum::<f64>()
+        .sqrt();
+    (norm > 0.0 && norm.is_finite())
+        .then(|| centred.iter().map(|(x, y)| (x / norm, y / norm)).collect())
+}
+
+/// The full Procrustes distance between `a` (normalised) and the points `b[image[p]]`:
+/// √(1 − ρ²) where ρ is the largest correlation over similarity transforms, mirror images
+/// included (orientation-reversing maps of `--reflections` pair a shape with a mirror image).
+/// 0 when the map matches the two point sets up to a similarity transform, 1 at most.
+fn procrustes(a: &[(f64, f64)], b: &[Point2<f64>], image: &[u32]) -> Option<f64> {
+    let matched: Vec<Point2<f64>> = image.iter().map(|&q| b[q as usize]).collect();
+    let w = normalised(&matched)?;
+    // Σ conj(a) w (rotations) and Σ a w (rotations after a reflection).
+    let (mut re, mut im, mut re_m, mut im_m) = (0.0, 0.0, 0.0, 0.0);
+    for (&(ax, ay), &(wx, wy)) in a.iter().zip(&w) {
+        re += ax * wx + ay * wy;
+        im += ax * wy - ay * wx;
+        re_m += ax * wx - ay * wy;
+        im_m += ax * wy + ay * wx;
+    }
+    let rho2 = (re * re + im * im).max(re_m * re_m + im_m * im_m);
+    Some((1.0 - rho2).max(0.0).sqrt())
+}
+
+/// The median of the finite values of `values`, or `None` when there are none.
+fn median(values: &mut [f64]) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    (!finite.is_empty()).then(|| finite[finite.len() / 2])
+}
+
+/// How far apart the shapes are as their maps see them: `d[(i, j)]`, symmetric, 0 on the
+/// diagonal, from the maps m_ij and m_ji of `maps` (use the original maps: see the module
+/// docs).
 ///
-/// # Arguments
-/// * `uses` — `uses[i * n + j]`, as [`crate::Improvement::usage`] returns.
+/// Each map is scored twice, both scores scale-free:
+/// * its curvature misfit: the mean over the points p of shape i of |κ_i(p) − κ_j(m_ij(p))|,
+///   κ the scale-free curvature of [`curvature()`] at the default smoothing (1% of the
+///   perimeter; fixed, so that `run` and `improve` on the same maps agree) — what cyclic DTW
+///   minimises, so for DTW maps about their `dtw_cost`, but defined for maps from anywhere;
+/// * its shape misfit: the full Procrustes distance between shape i's points and the points of
+///   shape j they map to (mirror images allowed), which grows with how much the outlines
+///   differ once the map has put their parts in correspondence.
+///
+/// Each score is averaged over m_ij and m_ji and divided by its median over all pairs, and
+/// `d` is the sum of the two. Either alone orders most morphs; together they agree with the
+/// frame order where each alone slips (in a prototype on the 71 MPEG-7 morphs of the module
+/// docs at 96 points, the Fiedler order of curvature alone recovered 51, of Procrustes alone
+/// 61, of the sum 68, and 69 after the local search). A pair without maps, or whose shapes
+/// degenerate to a point, gets an infinite distance.
+///
+/// # Panics
+/// When `points.len()` is not `maps.shape_count()`, or a map's images are not points of its
+/// target.
 ///
 /// # Complexity
-/// O(n² log n) for Kruskal's algorithm on the dense usage graph.
-pub fn seriate(n: usize, uses: &[usize]) -> Vec<usize> {
-    let weights = symmetric_usage(n, uses);
-    let mut graph = UnGraph::<usize, i64>::new_undirected();
-    let nodes: Vec<_> = (0..n).map(|i| graph.add_node(i)).collect();
+/// O(n² N) for n shapes of N points.
+pub fn map_distances(points: &[&[Point2<f64>]], maps: &MapCollection) -> DMatrix<f64> {
+    let n = points.len();
+    assert_eq!(n, maps.shape_count(), "one point list per shape");
+    let kappa: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| {
+            curvature(
+                &Shape {
+                    points: p.to_vec(),
+                    perimeter: 0.0,
+                },
+                DEFAULT_SMOOTHING,
+            )
+        })
+        .collect();
+    let centred: Vec<Option<Vec<(f64, f64)>>> = points.iter().map(|p| normalised(p)).collect();
+    let score = |i: usize, j: usize| -> Option<(f64, f64)> {
+        let map = maps.get(i, j)?;
+        let image = map.image();
+        if image.is_empty() {
+            return None;
+        }
+        let misfit = image
+            .iter()
+            .zip(&kappa[i])
+            .map(|(&q, k)| (k - kappa[j][q as usize]).abs())
+            .sum::<f64>()
+            / image.len() as f64;
+        let shape = procrustes(centred[i].as_ref()?, points[j], image)?;
+        Some((misfit, shape))
+    };
+    let mut curv = DMatrix::from_element(n, n, f64::INFINITY);
+    let mut shape = DMatrix::from_element(n, n, f64::INFINITY);
     for i in 0..n {
+        curv[(i, i)] = 0.0;
+        shape[(i, i)] = 0.0;
         for j in i + 1..n {
-            let w = weights[(i, j)] as i64;
-            if w > 0 {
-                // Heaviest first; among equal weights the lowest pair wins.
-                let key = -(w * (n * n) as i64) + (i * n + j) as i64;
-                graph.add_edge(nodes[i], nodes[j], key);
+            if let (Some(a), Some(b)) = (score(i, j), score(j, i)) {
+                let (c, s) = (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
+                curv[(i, j)] = c;
+                curv[(j, i)] = c;
+                shape[(i, j)] = s;
+                shape[(j, i)] = s;
             }
         }
     }
-    let mut tree = vec![Vec::new(); n];
-    for element in min_spanning_tree(&graph) {
-        if let Element::Edge { source, target, .. } = element {
-            tree[source].push(target);
-            tree[target].push(source);
+    let scale = |m: &DMatrix<f64>| {
+        let mut off: Vec<f64> = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .map(|(i, j)| m[(i, j)])
+            .collect();
+        match median(&mut off) {
+            Some(v) if v > 0.0 => 1.0 / v,
+            // All (or most) maps are perfect: the score carries no order; let the other decide.
+            _ => 0.0,
+        }
+    };
+    let (a, b) = (scale(&curv), scale(&shape));
+    DMatrix::from_fn(n, n, |i, j| {
+        let (c, s) = (curv[(i, j)], shape[(i, j)]);
+        if c.is_finite() && s.is_finite() {
+            a * c + b * s
+        } else {
+            f64::INFINITY
+        }
+    })
+}
+
+/// The 2-SUM objective Σ_ij s_ij (pos_i − pos_j)² of `order` (positions in `order`).
+fn two_sum(similarity: &DMatrix<f64>, order: &[usize]) -> f64 {
+    let mut total = 0.0;
+    for (p, &a) in order.iter().enumerate() {
+        for (q, &b) in order.iter().enumerate().skip(p + 1) {
+            let gap = (q - p) as f64;
+            total += similarity[(a, b)] * gap * gap;
         }
     }
-    tree.iter_mut().for_each(|t| t.sort_unstable());
-    let mut order = Vec::with_capacity(n);
-    let mut placed = vec![false; n];
-    for start in 0..n {
-        if placed[start] {
-            continue;
-        }
-        // The component's longest path: farthest from `start`, then farthest from that.
-        let a = farthest(&tree, start).0;
-        let (b, parent) = farthest(&tree, a);
-        let mut path = vec![b];
-        while let Some(p) = parent[*path.last().expect("non-empty")] {
-            path.push(p);
-        }
-        if path[0] > path[path.len() - 1] {
-            path.reverse();
-        }
-        let on_path: Vec<bool> = (0..n).map(|v| path.contains(&v)).collect();
-        for &v in &path {
-            // Branches hanging from v, each in depth-first order, then v itself.
-            for &w in &tree[v] {
-                if !on_path[w] {
-                    depth_first(&tree, w, v, &mut order, &mut placed);
+    total
+}
+
+/// Local search on the 2-SUM objective: repeatedly reverses the segment of `order` whose
+/// reversal lowers it most (by more than a relative 1e-12), until none does. Reversing a
+/// segment keeps the distances within it and changes only those to the shapes outside, so
+/// each candidate costs O(len · n).
+fn refine(similarity: &DMatrix<f64>, order: &mut [usize]) {
+    let n = order.len();
+    let tolerance = 1e-12 * two_sum(similarity, order).max(f64::MIN_POSITIVE);
+    // Each accepted move lowers the objective, so the loop ends; the cap is a safeguard.
+    for _ in 0..n * n {
+        let mut best = (-tolerance, 0, 0);
+        for a in 0..n {
+            for b in a + 2..=n {
+                let mut delta = 0.0;
+                for p in a..b {
+                    let moved = (a + b - 1 - p) as f64;
+                    let p_f = p as f64;
+                    for q in (0..a).chain(b..n) {
+                        let q_f = q as f64;
+                        delta += similarity[(order[p], order[q])]
+                            * (moved - p_f)
+                            * (moved + p_f - 2.0 * q_f);
+                    }
+                }
+                if delta < best.0 {
+                    best = (delta, a, b);
                 }
             }
-            order.push(v);
-            placed[v] = true;
         }
+        if best.2 == 0 {
+            break;
+        }
+        order[best.1..best.2].reverse();
+    }
+}
+
+/// The shapes in seriated order from a symmetric distance matrix such as
+/// [`map_distances`]'s: spectral seriation, then local search.
+///
+/// 1. Similarities s_ij = exp(−(d_ij/σ)²), σ the lower quartile of the finite off-diagonal
+///    distances, so each shape is tied mostly to its few nearest (in the prototype of
+///    [`map_distances`], σ at the 15th, 25th and 35th percentiles recovered 67, 69 and 69 of
+///    71 morphs; wider kernels let remote frames pull the ends inward), 0 for an infinite
+///    distance.
+/// 2. The Fiedler vector of the Laplacian diag(Σ_j s_ij) − S (the eigenvector of its second
+///    smallest eigenvalue) orders the shapes: it is the continuous relaxation of the 2-SUM
+///    problem, minimise Σ_ij s_ij (pos_i − pos_j)², which puts similar shapes close. Unlike a
+///    spanning tree's longest path it uses every pair, so one misleading pair cannot cut the
+///    sequence.
+/// 3. Segment reversals that lower the 2-SUM objective are applied, best first, until none
+///    does (fixes an end pair the relaxation leaves swapped).
+/// 4. The order is read from the end with the lower shape index, so a morph comes back in
+///    frame order or reversed, and the answer does not depend on the eigenvector's sign.
+///
+/// Deterministic: the same matrix gives the same order (the eigen decomposition and the
+/// search run in a fixed order; equal Fiedler entries are ordered by shape index). Fewer than
+/// three shapes, or no finite positive distance, give the shapes in index order.
+///
+/// # Panics
+/// When `distances` is not square.
+///
+/// # Complexity
+/// O(n³) for the eigen decomposition plus O(n⁴) per local-search move (a few moves; 20
+/// shapes take well under a millisecond).
+pub fn seriate(distances: &DMatrix<f64>) -> Vec<usize> {
+    let n = distances.nrows();
+    assert_eq!(n, distances.ncols(), "a square distance matrix");
+    let identity: Vec<usize> = (0..n).collect();
+    if n < 3 {
+        return identity;
+    }
+    let sym = |i: usize, j: usize| 0.5 * (distances[(i, j)] + distances[(j, i)]);
+    let mut off: Vec<f64> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .map(|(i, j)| sym(i, j))
+        .filter(|d| d.is_finite())
+        .collect();
+    off.sort_by(f64::total_cmp);
+    let Some(&largest) = off.last() else {
+        return identity;
+    };
+    if largest <= 0.0 {
+        return identity;
+    }
+    let mut sigma = off[(off.len() - 1) / 4];
+    if sigma <= 0.0 {
+        sigma = largest;
+    }
+    let similarity = DMatrix::from_fn(n, n, |i, j| {
+        let d = sym(i, j);
+        if i == j || !d.is_finite() {
+            0.0
+        } else {
+            (-(d / sigma).powi(2)).exp()
+        }
+    });
+    let laplacian = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            similarity.row(i).sum()
+        } else {
+            -similarity[(i, j)]
+        }
+    });
+    let eigen = SymmetricEigen::new(laplacian);
+    let mut by_value: Vec<usize> = (0..n).collect();
+    by_value.sort_by(|&a, &b| {
+        eigen.eigenvalues[a]
+            .total_cmp(&eigen.eigenvalues[b])
+            .then(a.cmp(&b))
+    });
+    let fiedler = eigen.eigenvectors.column(by_value[1]);
+    let mut order = identity;
+    order.sort_by(|&a, &b| fiedler[a].total_cmp(&fiedler[b]).then(a.cmp(&b)));
+    if order[0] > order[n - 1] {
+        order.reverse();
+    }
+    refine(&similarity, &mut order);
+    if order[0] > order[n - 1] {
+        order.reverse();
     }
     order
 }
 
-/// The vertex farthest (in edges) from `from` in its tree, and the parents on the way there.
-fn farthest(tree: &[Vec<usize>], from: usize) -> (usize, Vec<Option<usize>>) {
-    let mut parent = vec![None; tree.len()];
-    let mut seen = vec![false; tree.len()];
-    let mut queue = std::collections::VecDeque::from([from]);
-    seen[from] = true;
-    let mut last = from;
-    while let Some(v) = queue.pop_front() {
-        last = v;
-        for &w in &tree[v] {
-            if !seen[w] {
-                seen[w] = true;
-                parent[w] = Some(v);
-                queue.push_back(w);
-            }
-        }
-    }
-    (last, parent)
+/// The order of `order.csv`: [`seriate`] of [`map_distances`] on the original maps `initial`
+/// between shapes with points `points` (one list per shape, in shape order).
+pub fn collection_order(points: &[&[Point2<f64>]], initial: &MapCollection) -> Vec<usize> {
+    seriate(&map_distances(points, initial))
 }
 
-fn depth_first(
-    tree: &[Vec<usize>],
-    v: usize,
-    from: usize,
-    order: &mut Vec<usize>,
-    placed: &mut [bool],
-) {
-    order.push(v);
-    placed[v] = true;
-    for &w in &tree[v] {
-        if w != from {
-            depth_first(tree, w, v, order, placed);
-        }
-    }
-}
-
-/// GraphViz DOT of the most-used original maps: the `keep` heaviest edges of the symmetric
-/// usage graph (ties by shape order), labelled with their use counts.
-pub fn usage_dot(names: &[String], uses: &[usize], keep: usize) -> String {
-    let n = names.len();
+/// The `keep` heaviest edges of the symmetric usage graph (weight uses(m_ij) + uses(m_ji)),
+/// heaviest first, ties by shape order: `(i, j, weight)` with i < j; edges of weight 0 are left
+/// out. These are the edges of [`usage_dot`] and of the drawing `plots/usage_graph.png`.
+pub fn usage_edges(n: usize, uses: &[usize], keep: usize) -> Vec<(usize, usize, usize)> {
     let weights = symmetric_usage(n, uses);
     let mut edges: Vec<(usize, usize, usize)> = (0..n)
         .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
@@ -132,12 +334,18 @@ pub fn usage_dot(names: &[String], uses: &[usize], keep: usize) -> String {
         .collect();
     edges.sort_by(|a, b| b.2.cmp(&a.2).then((a.0, a.1).cmp(&(b.0, b.1))));
     edges.truncate(keep);
+    edges
+}
+
+/// GraphViz DOT of the most-used original maps: the `keep` heaviest edges of the symmetric
+/// usage graph ([`usage_edges`]), labelled with their use counts.
+pub fn usage_dot(names: &[String], uses: &[usize], keep: usize) -> String {
     let mut graph = UnGraph::<&str, usize>::new_undirected();
     let nodes: Vec<_> = names
         .iter()
         .map(|name| graph.add_node(name.as_str()))
         .collect();
-    for (i, j, w) in edges {
+    for (i, j, w) in usage_edges(names.len(), uses, keep) {
         graph.add_edge(nodes[i], nodes[j], w);
     }
     format!("{}", Dot::with_config(&graph, &[Config::GraphContentOnly]))
@@ -149,30 +357,126 @@ pub fn usage_dot(names: &[String], uses: &[usize], keep: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ContourMap;
 
-    /// Usage of a chain 0–1–…–(n−1) relabelled by `perm`: maps between neighbours are used.
-    fn chain_usage(perm: &[usize]) -> Vec<usize> {
+    /// Distances of points along a line at positions `perm[k] = k` … relabelled: shape
+    /// `perm[k]` sits at k, with a little deterministic noise.
+    fn line_distances(perm: &[usize]) -> DMatrix<f64> {
         let n = perm.len();
-        let mut uses = vec![0; n * n];
-        for w in perm.windows(2) {
-            uses[w[0] * n + w[1]] = 5;
-            uses[w[1] * n + w[0]] = 4;
+        let mut at = vec![0.0; n];
+        for (k, &s) in perm.iter().enumerate() {
+            at[s] = k as f64;
         }
-        // A little background use everywhere, as real collections have.
-        for (k, u) in uses.iter_mut().enumerate() {
-            if k / n != k % n {
-                *u += 1;
+        DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                0.0
+            } else {
+                let noise = 0.1 * (((i + j) * 7 % 5) as f64 / 5.0);
+                (at[i] - at[j]).abs() + noise
             }
-        }
-        uses
+        })
+    }
+
+    fn is_order(order: &[usize], perm: &[usize]) -> bool {
+        let reversed: Vec<usize> = perm.iter().rev().copied().collect();
+        order == perm || order == reversed
     }
 
     #[test]
-    fn a_chain_of_used_maps_is_put_back_in_order() {
+    fn a_line_of_shapes_is_put_back_in_order() {
         let perm = [3, 0, 5, 1, 4, 2, 6];
-        let order = seriate(7, &chain_usage(&perm));
-        let reversed: Vec<usize> = perm.iter().rev().copied().collect();
-        assert!(order == perm || order == reversed, "{order:?}");
+        let order = seriate(&line_distances(&perm));
+        assert!(is_order(&order, &perm), "{order:?}");
+        // Read from the end with the lower shape index.
+        assert_eq!(order[0], 3);
+    }
+
+    #[test]
+    fn saturated_distances_far_along_the_line_do_not_matter() {
+        // Only near neighbours are told apart: every pair three or more apart is at the same
+        // (large) distance, as when maps between remote frames are all equally poor.
+        let perm = [7, 2, 9, 0, 4, 1, 8, 3, 6, 5];
+        let d = line_distances(&perm).map(|v| v.min(2.5));
+        let order = seriate(&d);
+        assert!(is_order(&order, &perm), "{order:?}");
+    }
+
+    #[test]
+    fn local_search_repairs_a_swapped_pair() {
+        let s = DMatrix::from_fn(6, 6, |i, j| {
+            if i == j {
+                0.0
+            } else {
+                (-((i as f64 - j as f64).abs())).exp()
+            }
+        });
+        let mut order = vec![1, 0, 2, 3, 4, 5];
+        refine(&s, &mut order);
+        assert!(is_order(&order, &[0, 1, 2, 3, 4, 5]), "{order:?}");
+        assert!(two_sum(&s, &order) < two_sum(&s, &[1, 0, 2, 3, 4, 5]));
+    }
+
+    #[test]
+    fn uninformative_distances_keep_index_order() {
+        assert_eq!(seriate(&DMatrix::zeros(4, 4)), vec![0, 1, 2, 3]);
+        assert_eq!(seriate(&DMatrix::from_element(2, 2, 1.0)), vec![0, 1]);
+        assert_eq!(
+            seriate(&DMatrix::from_element(3, 3, f64::INFINITY)),
+            vec![0, 1, 2]
+        );
+    }
+
+    /// A regular polygon with `n` vertices, stretched by `s` along x.
+    fn ellipse(n: usize, s: f64) -> Vec<Point2<f64>> {
+        (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                Point2::new(s * t.cos(), t.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn map_distances_grow_with_shape_difference_and_ignore_pose() {
+        let n = 32;
+        let shapes: Vec<Vec<Point2<f64>>> =
+            [1.0, 1.5, 2.5].iter().map(|&s| ellipse(n, s)).collect();
+        // Shape 3: shape 0 rotated, scaled and moved, its points renumbered from point 5.
+        let moved: Vec<Point2<f64>> = (0..n)
+            .map(|k| {
+                let p = shapes[0][(k + 5) % n];
+                Point2::new(3.0 * p.y + 10.0, -3.0 * p.x - 4.0)
+            })
+            .collect();
+        let mut all = shapes.clone();
+        all.push(moved);
+        // Point k of a shape sits at angle k (shifted by 5 for shape 3).
+        let shift = |s: usize| if s == 3 { 5 } else { 0 };
+        let collection = |skip: Option<(usize, usize)>| {
+            let mut maps = MapCollection::new(vec![n; 4]);
+            for i in 0..4 {
+                for j in (0..4).filter(|&j| j != i) {
+                    if skip == Some((i, j)) {
+                        continue;
+                    }
+                    let image = (0..n)
+                        .map(|k| ((k + shift(i) + n - shift(j)) % n) as u32)
+                        .collect();
+                    maps.insert(i, j, ContourMap::new(image)).unwrap();
+                }
+            }
+            maps
+        };
+        let refs: Vec<&[Point2<f64>]> = all.iter().map(|p| p.as_slice()).collect();
+        let d = map_distances(&refs, &collection(None));
+        assert!(d[(0, 3)].abs() < 1e-6, "{}", d[(0, 3)]);
+        assert!(d[(0, 1)] < d[(0, 2)], "{d}");
+        assert!(d[(1, 2)] < d[(0, 2)], "{d}");
+        assert_eq!(d, d.transpose());
+        // A pair without maps is infinitely far.
+        let d = map_distances(&refs, &collection(Some((2, 1))));
+        assert!(d[(1, 2)].is_infinite() && d[(2, 1)].is_infinite());
+        assert!(d[(0, 1)].is_finite());
     }
 
     #[test]
@@ -183,5 +487,6 @@ mod tests {
         assert!(dot.starts_with("graph usage {"), "{dot}");
         assert!(dot.contains("0 -- 1 [ label = \"5\" ]"), "{dot}");
         assert!(!dot.contains("1 -- 2"), "{dot}");
+        assert_eq!(usage_edges(3, &uses, 5), vec![(0, 1, 5), (1, 2, 2)]);
     }
 }

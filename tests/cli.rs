@@ -341,7 +341,10 @@ fn compare_lists_every_method() {
         ]
     );
     let methods: Vec<&str> = rows[1..].iter().map(|r| r[0]).collect();
-    assert_eq!(methods, ["direct", "charpiat", "cycle-sum", "lp"]);
+    assert_eq!(
+        methods,
+        ["direct", "charpiat", "cycle-sum", "lp", "lp-consensus"]
+    );
     // `direct` reports the DTW maps themselves: the run's initial numbers.
     run(&input, &tmp.path().join("run"), &["--no-render"]);
     let summary: serde_json::Value =
@@ -357,4 +360,50 @@ fn compare_lists_every_method() {
         summary["label_error"]["final"]["mean"].as_f64().unwrap()
     );
     assert!(out.join("compare.png").is_file() && out.join("compare.svg").is_file());
+}
+
+#[test]
+fn front_end_options_are_checked_and_recorded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let input = tmp.path().join("in");
+    fs::create_dir(&input).unwrap();
+    write_collection(&input);
+    for bad in ["-1", "inf"] {
+        let result = binary()
+            .args([
+                "run",
+                input.to_str().unwrap(),
+                &format!("--step-penalty={bad}"),
+            ])
+            .args(["--out", tmp.path().join("bad").to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(!result.status.success());
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert!(stderr.contains("--step-penalty"), "{stderr}");
+        assert!(!tmp.path().join("bad").exists());
+    }
+    let out = tmp.path().join("multi");
+    run(
+        &input,
+        &out,
+        &[
+            "--features",
+            "multiscale",
+            "--step-penalty",
+            "0.5",
+            "--no-render",
+        ],
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["options"]["features"], "multiscale");
+    assert_eq!(summary["options"]["step_penalty"], 0.5);
+    // The front end changes the maps: plain DTW on curvature gives other ones here.
+    let plain = tmp.path().join("plain");
+    run(&input, &plain, &["--step-penalty", "0", "--no-render"]);
+    assert_ne!(
+        fs::read(out.join("maps/initial.csv")).unwrap(),
+        fs::read(plain.join("maps/initial.csv")).unwrap()
+    );
 }

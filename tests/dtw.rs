@@ -3,7 +3,9 @@
 
 mod common;
 
-use contourmaps::dtw::{align_cyclic, align_cyclic_brute_force, CyclicDtw};
+use contourmaps::dtw::{
+    align_cyclic, align_cyclic_brute_force, align_cyclic_brute_force_penalized, CyclicDtw,
+};
 use contourmaps::{curvature, resample, Contour};
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -66,6 +68,35 @@ proptest! {
     }
 
     #[test]
+    fn penalized_divide_and_conquer_equals_every_rotation(
+        a in prop::collection::vec(0i32..5, 1..32),
+        b in prop::collection::vec(0i32..5, 1..32),
+        quarters in 0u32..12,
+    ) {
+        // The penalty is a per-cell cost, so the confinement argument holds: same optimum and
+        // same path as trying every rotation. Quarters keep every sum exact, so ties between
+        // rotations are real ties, broken alike.
+        let penalty = f64::from(quarters) / 4.0;
+        let a: Vec<f64> = a.into_iter().map(f64::from).collect();
+        let b: Vec<f64> = b.into_iter().map(f64::from).collect();
+        let fast = CyclicDtw::new().with_step_penalty(penalty).align(&a, &b);
+        let oracle = align_cyclic_brute_force_penalized(&a, &b, penalty);
+        prop_assert!((fast.cost - oracle.cost).abs() < 1e-12, "{} vs {}", fast.cost, oracle.cost);
+        prop_assert_eq!(fast.shift, oracle.shift);
+        prop_assert_eq!(fast.path, oracle.path);
+    }
+
+    #[test]
+    fn vector_samples_divide_and_conquer_equals_every_rotation(
+        a in prop::collection::vec(prop::array::uniform3(0i32..4), 1..24),
+        b in prop::collection::vec(prop::array::uniform3(0i32..4), 1..24),
+    ) {
+        let a: Vec<[f64; 3]> = a.into_iter().map(|v| v.map(f64::from)).collect();
+        let b: Vec<[f64; 3]> = b.into_iter().map(|v| v.map(f64::from)).collect();
+        prop_assert_eq!(align_cyclic(&a, &b), align_cyclic_brute_force(&a, &b));
+    }
+
+    #[test]
     fn target_start_shift_shifts_the_map(shift in 0usize..64) {
         let c = common::mpeg7("bat", 3);
         let a = signal(&common::mpeg7("bat", 7), 64);
@@ -118,4 +149,24 @@ fn contour_with_a_cyclic_shift_of_itself_maps_exactly() {
         assert_eq!(ab.apply(p), (p + 64 - 28) % 64);
         assert_eq!(ba.apply(ab.apply(p)), p);
     }
+}
+
+/// One peak in `a`, a three-sample plateau in `b`: plain DTW matches the peak to the whole
+/// plateau at no cost by stalling (8 cells), a penalty of 2 per cell makes the straight
+/// 6-cell diagonal, which pays 2 for two mismatches, cheaper (2 + 12 < 16).
+#[test]
+fn a_step_penalty_stops_a_stalling_warp() {
+    let a = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let b = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+    let plain = align_cyclic(&a, &b);
+    assert_eq!(plain.cost, 0.0);
+    assert!(plain.path.len() >= 8, "{:?}", plain.path);
+    let penalized = CyclicDtw::new().with_step_penalty(2.0).align(&a, &b);
+    assert_eq!(penalized.path.len(), 6, "{:?}", penalized.path);
+    assert!(penalized.path.iter().all(|&(i, j)| i == j));
+    assert!(
+        (penalized.cost - 14.0 / 12.0).abs() < 1e-12,
+        "{}",
+        penalized.cost
+    );
 }

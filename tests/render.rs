@@ -10,7 +10,7 @@ use contourmaps::output::Staging;
 use contourmaps::pipeline::{self, NoProgress, RunOptions};
 use contourmaps::render::{
     self, draw_transfer, Color, Image, LineChart, MapView, Rect, RenderOptions, Series, ShapeView,
-    Surface, TransferScene,
+    Surface, TransferScene, UsageGraph,
 };
 use contourmaps::{resample, Contour, ContourMap};
 use nalgebra::{Point2, Vector2};
@@ -426,6 +426,8 @@ fn report_inlines_every_picture_and_links_nothing() {
         "plots/landmark_error_matrix.png",
         "plots/lp_costs.svg",
         "plots/usage.png",
+        "plots/usage_graph.png",
+        "plots/usage_graph.svg",
         "plots/iterations.svg",
         "transfer/star_3__star_0.png",
         "report.html",
@@ -435,12 +437,19 @@ fn report_inlines_every_picture_and_links_nothing() {
             "{expected} in {written:?}"
         );
     }
+    // The two pairs whose error changed most, plus the requested one unless it is one of them.
+    let top =
+        contourmaps::render::transfer_pairs(&result, &RenderOptions::default().with_transfer(2))
+            .unwrap();
+    assert_eq!(top.len(), 2);
+    let requested = (3, 0);
+    assert_eq!(result.shapes[3].name, "star_3");
     assert_eq!(
         written
             .iter()
             .filter(|w| w.starts_with("transfer/"))
             .count(),
-        3
+        if top.contains(&requested) { 2 } else { 3 }
     );
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     use base64::Engine;
@@ -543,4 +552,54 @@ fn render_large_matrices() {
         let figure = render::Figure::Matrix(chart, 1200, 700);
         std::fs::write(format!("/tmp/matrix_{n}.png"), figure.to_image().to_png()).unwrap();
     }
+}
+
+/// The usage graph: nodes on a circle in the given order, an edge drawn where (and only
+/// where) the graph has one, darker for the heavier edge; the same graph draws the same pixels.
+#[test]
+fn usage_graph_draws_its_edges() {
+    let names: Vec<String> = (0..6).map(|k| format!("shape_{k}")).collect();
+    let graph = UsageGraph::new("usage", names, vec![(0, 1, 10), (0, 3, 2)])
+        .with_order(vec![0, 1, 2, 3, 4, 5]);
+    let (w, h) = (600, 640);
+    let image = graph.to_image(w, h);
+    assert_eq!(image, graph.to_image(w, h));
+    let layout = graph.layout(w as f32, h as f32);
+    let at = |(x, y): (f32, f32)| image.pixel(x.round() as u32, y.round() as u32).unwrap();
+    let middle = |i: usize, j: usize| {
+        let (a, b) = (layout.centers[i], layout.centers[j]);
+        ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0)
+    };
+    let white = Color::rgb(255, 255, 255);
+    // The darkest pixel within 2 px of a point: the middle of a line however it is rounded.
+    let darkest = |(x, y): (f32, f32)| {
+        let (x, y) = (x.round() as i32, y.round() as i32);
+        (-2..=2)
+            .flat_map(|dy| (-2..=2).map(move |dx| (x + dx, y + dy)))
+            .map(|(x, y)| image.pixel(x as u32, y as u32).unwrap())
+            .min_by_key(|c| c.r as u32 + c.g as u32 + c.b as u32)
+            .unwrap()
+    };
+    let heavy = darkest(middle(0, 1));
+    let light = darkest(middle(0, 3));
+    assert!(!differs(heavy, render::graph::EDGE_DARK), "{heavy:?}");
+    assert!(!differs(light, render::graph::EDGE_LIGHT), "{light:?}");
+    // No edge between neighbours 1–2 or 4–5.
+    assert_eq!(at(middle(1, 2)), white);
+    assert_eq!(at(middle(4, 5)), white);
+    // Each node is a white disc in a grey ring, over the edges that end at it.
+    for (k, &c) in layout.centers.iter().enumerate() {
+        assert_eq!(at(c), white, "node {k}");
+        let ring = at((c.0, c.1 - layout.node_radius));
+        assert!(differs(ring, white), "node {k} ring");
+    }
+    // The vector copy has the same two edges.
+    let svg = graph.to_svg(w, h);
+    assert!(usvg::Tree::from_str(&svg, &usvg::Options::default()).is_ok());
+    let dark = format!("stroke=\"{}\"", render::graph::EDGE_DARK.to_css());
+    assert_eq!(
+        svg.matches(&dark).count(),
+        2,
+        "one edge and its legend sample"
+    );
 }

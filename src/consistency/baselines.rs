@@ -24,15 +24,20 @@ pub enum Method {
     /// Algorithm 1 with the LP of Problem 2 (the paper; the default).
     #[default]
     Lp,
+    /// Algorithm 1 with a check on every reroute: a composed map replaces the old one only when
+    /// it agrees better with the two-step routes through the other shapes
+    /// ([`super::consensus`]).
+    LpConsensus,
 }
 
 impl Method {
     /// Every method, in the order `compare` lists them.
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Direct,
         Method::Charpiat,
         Method::CycleSum,
         Method::Lp,
+        Method::LpConsensus,
     ];
 
     /// The method's name as the CLI spells it.
@@ -42,6 +47,7 @@ impl Method {
             Method::Charpiat => "charpiat",
             Method::CycleSum => "cycle-sum",
             Method::Lp => "lp",
+            Method::LpConsensus => "lp-consensus",
         }
     }
 }
@@ -66,6 +72,10 @@ pub fn improve_with(
     let n = maps.shape_count();
     let weights = match method {
         Method::Lp => return improve(maps, metrics, options, observer),
+        Method::LpConsensus => {
+            let options = options.clone().with_consensus(true);
+            return improve(maps, metrics, &options, observer);
+        }
         Method::Direct => None,
         Method::Charpiat => {
             let costs = alignment_costs.ok_or(Error::InvalidOption {

@@ -11,6 +11,13 @@
 //! solve, add for every edge the rows the current costs violate most, and repeat until no row
 //! is violated. The last relaxation's optimum then satisfies every row, so it is an optimum of
 //! the full LP, with the same objective.
+//!
+//! The default backend, [`LpSolver::Native`], is a dedicated interior-point method (`ipm.rs`
+//! beside this file) whose work per iteration is one Cholesky factorisation of an
+//! edges × edges matrix plus O(rows) passes: the rows' count barely matters, so all rows are
+//! solved at once. The general backends go through good_lp.
+
+mod ipm;
 
 use super::cycles::TriangleCost;
 use crate::{Error, Result};
@@ -25,8 +32,12 @@ pub const ROWS_PER_EDGE: usize = 2;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum LpSolver {
-    /// Clarabel: pure-Rust interior point, the default (fastest pure-Rust backend measured).
+    /// The crate's own interior-point method for this covering LP (`ipm.rs`): Mehrotra's
+    /// predictor–corrector on the edge-space normal equations, factorised by dense Cholesky.
+    /// The default: 4× faster than Clarabel at 50 shapes and ~25× at 100, same optimum.
     #[default]
+    Native,
+    /// Clarabel through good_lp: pure-Rust interior point on the full KKT system.
     Clarabel,
     /// microlp: pure-Rust simplex; returns a vertex of the optimal face; slow past ~30 shapes.
     Microlp,
@@ -39,6 +50,7 @@ impl LpSolver {
     /// The solver's name as the CLI spells it.
     pub fn name(self) -> &'static str {
         match self {
+            LpSolver::Native => "native",
             LpSolver::Clarabel => "clarabel",
             LpSolver::Microlp => "microlp",
             #[cfg(feature = "highs")]
@@ -53,12 +65,13 @@ impl LpSolver {
 pub struct LpOptions {
     /// The backend.
     ///
-    /// Default value: [`LpSolver::Clarabel`].
+    /// Default value: [`LpSolver::Native`].
     pub solver: LpSolver,
     /// Solve by constraint generation rather than with every row at once (same optimum).
     /// Measured on DTW maps of MPEG-7 outlines it pays off with microlp (n = 50: 25 s instead
-    /// of 58 s) but not with Clarabel, whose cost grows with the variables, not the rows
-    /// (n = 50: 4.5 s instead of 2.7 s).
+    /// of 58 s) but not with Clarabel or the native solver, whose cost grows with the
+    /// variables, not the rows (Clarabel at n = 50: 4.5 s instead of 2.7 s; the native solver
+    /// repeats a whole interior-point solve per round).
     ///
     /// Default value: false.
     pub generation: bool,
@@ -104,6 +117,16 @@ struct Problem2 {
 impl Problem2 {
     /// Solves the LP restricted to `rows` (indices into `self.rows`); values per variable.
     fn solve(&self, rows: &[usize], solver: LpSolver) -> Result<Vec<f64>> {
+        if solver == LpSolver::Native {
+            let selected: Vec<([usize; 3], f64)> = rows.iter().map(|&r| self.rows[r]).collect();
+            // The interior point stops only at a certified optimum; should its Newton systems
+            // ever break down (not seen on DTW instances, but possible on degenerate tiny
+            // ones), Clarabel solves the same rows instead.
+            return match ipm::solve(&self.weights, &selected, &ipm::IpmOptions::default()) {
+                Ok(solution) => Ok(solution.x),
+                Err(_) => self.solve(rows, LpSolver::Clarabel),
+            };
+        }
         let mut vars = ProblemVariables::new();
         let x: Vec<Variable> = self
             .weights
@@ -117,6 +140,7 @@ impl Problem2 {
             (x[a] + x[b] + x[c]).geq(rhs)
         });
         match solver {
+            LpSolver::Native => unreachable!("solved above"),
             LpSolver::Clarabel => solve_model(unsolved.using(good_lp::clarabel), constraints, &x),
             LpSolver::Microlp => solve_model(unsolved.using(good_lp::microlp), constraints, &x),
             #[cfg(feature = "highs")]
@@ -264,7 +288,7 @@ mod tests {
 
     fn every_variant() -> Vec<LpOptions> {
         let mut v = Vec::new();
-        for solver in [LpSolver::Clarabel, LpSolver::Microlp] {
+        for solver in [LpSolver::Native, LpSolver::Clarabel, LpSolver::Microlp] {
             for generation in [false, true] {
                 v.push(LpOptions { solver, generation });
             }

@@ -5,6 +5,7 @@
 //! shape, so maps from any method can be improved.
 
 mod baselines;
+pub mod consensus;
 pub mod cycles;
 pub mod lp;
 pub mod paths;
@@ -44,6 +45,12 @@ pub struct ImproveOptions {
     ///
     /// Default value: `None`.
     pub noise_floor: Option<f64>,
+    /// Keep a rerouted map only when it agrees better than the old one with the collection's
+    /// two-step routes ([`consensus`]); `false` is the paper's Algorithm 1, which takes every
+    /// shortest path.
+    ///
+    /// Default value: false.
+    pub consensus: bool,
 }
 
 impl Default for ImproveOptions {
@@ -54,6 +61,7 @@ impl Default for ImproveOptions {
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
             noise_floor: None,
+            consensus: false,
         }
     }
 }
@@ -74,6 +82,12 @@ impl ImproveOptions {
     /// Sets [`ImproveOptions::noise_floor`] (a quantile in [0, 1)).
     pub fn with_noise_floor(mut self, value: Option<f64>) -> Self {
         self.noise_floor = value;
+        self
+    }
+
+    /// Sets [`ImproveOptions::consensus`].
+    pub fn with_consensus(mut self, value: bool) -> Self {
+        self.consensus = value;
         self
     }
 
@@ -243,7 +257,15 @@ pub fn improve(
             maps_changed: 0,
         };
         observer.stage(k, "shortest paths");
-        let (paths, next, changed) = reroute(&current, &row.lp.costs, options.path_tolerance)?;
+        let (mut paths, mut next, mut changed) =
+            reroute(&current, &row.lp.costs, options.path_tolerance)?;
+        if options.consensus {
+            for (i, j) in consensus::rejected_reroutes(&current, &next, metrics) {
+                next.insert(i, j, current.get(i, j).expect("pair has a map").clone())?;
+                paths[i * n + j] = vec![i, j];
+                changed -= 1;
+            }
+        }
         let stop = if changed == 0 {
             Some(StopReason::Converged)
         } else if consistency < options.consistency_threshold {

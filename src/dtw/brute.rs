@@ -1,26 +1,32 @@
 //! The O(N · M²) cyclic DTW: a linear DTW per rotation. Kept as the oracle that the fast
 //! algorithm is tested against.
 
-use super::{alignment_for, best_rotation, Alignment};
+use super::{alignment_for, best_rotation, Alignment, Sample};
 
 /// Cyclic DTW by trying every rotation of `b` (a rotation is abandoned once a whole row of
 /// its table costs at least the best total so far, which changes no result).
 ///
 /// # Complexity
 /// O(N · M²) time, O(M) memory besides the winner's path.
-pub fn align_cyclic_brute_force(a: &[f64], b: &[f64]) -> Alignment {
+pub fn align_cyclic_brute_force<S: Sample>(a: &[S], b: &[S]) -> Alignment {
+    align_cyclic_brute_force_penalized(a, b, 0.0)
+}
+
+/// [`align_cyclic_brute_force`] with a step penalty (see
+/// [`super::CyclicDtw::with_step_penalty`]): the oracle for the penalized fast search.
+pub fn align_cyclic_brute_force_penalized<S: Sample>(a: &[S], b: &[S], penalty: f64) -> Alignment {
     let m = b.len();
-    let doubled: Vec<f64> = b.iter().chain(b).copied().collect();
+    let doubled: Vec<S> = b.iter().chain(b).copied().collect();
     let mut rows = RowBuffers::new(m);
     let mut costs = vec![f64::INFINITY; m];
     let mut best = f64::INFINITY;
     for (shift, cost) in costs.iter_mut().enumerate() {
-        if let Some(total) = rows.linear_cost(a, &doubled[shift..shift + m], best) {
+        if let Some(total) = rows.linear_cost(a, &doubled[shift..shift + m], penalty, best) {
             *cost = total;
             best = best.min(total);
         }
     }
-    alignment_for(a, b, best_rotation(&costs))
+    alignment_for(a, b, best_rotation(&costs), penalty)
 }
 
 /// Two reusable rows of the DTW table, so a rotation allocates nothing.
@@ -39,20 +45,26 @@ impl RowBuffers {
 
     /// Linear DTW cost of `a` against `b`, or `None` once every cell of a row reaches
     /// `abandon_at` (costs only grow along a path, so the total would too).
-    fn linear_cost(&mut self, a: &[f64], b: &[f64], abandon_at: f64) -> Option<f64> {
+    fn linear_cost<S: Sample>(
+        &mut self,
+        a: &[S],
+        b: &[S],
+        penalty: f64,
+        abandon_at: f64,
+    ) -> Option<f64> {
         let m = b.len();
         let (prev, cur) = (&mut self.previous, &mut self.current);
         let mut acc = 0.0;
         for j in 0..m {
-            acc += (a[0] - b[j]).abs();
+            acc += a[0].cost(b[j]) + penalty;
             prev[j] = acc;
         }
         for &ai in &a[1..] {
-            cur[0] = prev[0] + (ai - b[0]).abs();
+            cur[0] = prev[0] + ai.cost(b[0]) + penalty;
             let mut row_min = cur[0];
             for j in 1..m {
                 let best = prev[j - 1].min(prev[j]).min(cur[j - 1]);
-                cur[j] = best + (ai - b[j]).abs();
+                cur[j] = best + ai.cost(b[j]) + penalty;
                 row_min = row_min.min(cur[j]);
             }
             if row_min >= abandon_at {

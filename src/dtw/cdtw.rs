@@ -12,6 +12,8 @@
 //! rotation 0 and its copy M columns later and halving, each level of the recursion touches
 //! O(N · M) cells, and there are log₂ M levels (Palazón-González and Marzal's CDTW, 2005).
 
+use super::Sample;
+
 /// The smaller of two costs, as one machine instruction: costs are never NaN, so the
 /// NaN handling of `f64::min` would only lengthen the loop's dependency chain.
 #[inline(always)]
@@ -34,7 +36,7 @@ struct RowBounds {
 /// allocates nothing per cell.
 #[derive(Default)]
 pub struct CyclicDtw {
-    doubled: Vec<f64>,
+    penalty: f64,
     table: Vec<f64>,
     offset: Vec<usize>,
     low: Vec<usize>,
@@ -47,16 +49,27 @@ impl CyclicDtw {
         Self::default()
     }
 
+    /// Adds `penalty` to the cost of every cell of a path (see [`crate::dtw`]): λ/2 per
+    /// horizontal or vertical step. 0 is plain DTW.
+    pub fn with_step_penalty(mut self, penalty: f64) -> Self {
+        self.penalty = penalty;
+        self
+    }
+
+    /// The step penalty.
+    pub fn penalty(&self) -> f64 {
+        self.penalty
+    }
+
     /// The cost of the best linear alignment of `a` against every rotation of `b`:
     /// `costs[s]` is the total (unnormalised) DTW cost of rotation `s`.
-    pub fn rotation_costs(&mut self, a: &[f64], b: &[f64]) -> Vec<f64> {
+    pub fn rotation_costs<S: Sample>(&mut self, a: &[S], b: &[S]) -> Vec<f64> {
         let m = b.len();
-        self.doubled.clear();
-        self.doubled.extend_from_slice(b);
-        self.doubled.extend_from_slice(b);
+        let doubled: Vec<S> = b.iter().chain(b).copied().collect();
+        let bb = &doubled[..];
         let n = a.len();
         let mut costs = vec![f64::INFINITY; m];
-        let first = self.constrained(a, m, 0, &vec![0; n], &vec![(m - 1) as u32; n]);
+        let first = self.constrained(a, bb, 0, &vec![0; n], &vec![(m - 1) as u32; n]);
         costs[0] = first.cost;
         if m > 1 {
             let shifted = RowBounds {
@@ -64,15 +77,15 @@ impl CyclicDtw {
                 last: first.last.iter().map(|&c| c + m as u32).collect(),
                 cost: first.cost,
             };
-            self.recurse(a, m, (0, &first), (m, &shifted), &mut costs);
+            self.recurse(a, bb, (0, &first), (m, &shifted), &mut costs);
         }
         costs
     }
 
-    fn recurse(
+    fn recurse<S: Sample>(
         &mut self,
-        a: &[f64],
-        m: usize,
+        a: &[S],
+        bb: &[S],
         (lo, left): (usize, &RowBounds),
         (hi, right): (usize, &RowBounds),
         costs: &mut [f64],
@@ -81,23 +94,25 @@ impl CyclicDtw {
             return;
         }
         let mid = (lo + hi) / 2;
-        let path = self.constrained(a, m, mid, &left.first, &right.last);
+        let path = self.constrained(a, bb, mid, &left.first, &right.last);
         costs[mid] = path.cost;
-        self.recurse(a, m, (lo, left), (mid, &path), costs);
-        self.recurse(a, m, (mid, &path), (hi, right), costs);
+        self.recurse(a, bb, (lo, left), (mid, &path), costs);
+        self.recurse(a, bb, (mid, &path), (hi, right), costs);
     }
 
-    /// Linear DTW from (0, start) to (N − 1, start + M − 1), row i restricted to columns
-    /// `left[i] ..= right[i]`; returns the optimal path's row bounds and cost.
-    fn constrained(
+    /// Linear DTW of `a` against `bb` (the target written twice) from (0, start) to
+    /// (N − 1, start + M − 1), row i restricted to columns `left[i] ..= right[i]`; returns the
+    /// optimal path's row bounds and cost.
+    fn constrained<S: Sample>(
         &mut self,
-        a: &[f64],
-        m: usize,
+        a: &[S],
+        bb: &[S],
         start: usize,
         left: &[u32],
         right: &[u32],
     ) -> RowBounds {
         let n = a.len();
+        let m = bb.len() / 2;
         let end = start + m - 1;
         self.offset.clear();
         self.low.clear();
@@ -116,14 +131,14 @@ impl CyclicDtw {
         if self.table.len() < size {
             self.table.resize(size, 0.0);
         }
-        let bb = &self.doubled;
+        let penalty = self.penalty;
         let table = &mut self.table;
         for (i, &ai) in a.iter().enumerate() {
             let (lo, hi, off) = (self.low[i], self.high[i], self.offset[i]);
             if i == 0 {
                 let mut acc = 0.0;
                 for j in lo..=hi {
-                    acc += (ai - bb[j]).abs();
+                    acc += ai.cost(bb[j]) + penalty;
                     table[off + j - lo] = acc;
                 }
                 continue;
@@ -135,7 +150,7 @@ impl CyclicDtw {
             let (done, rest) = table.split_at_mut(off);
             let prev = &done[poff..poff + (phi + 1 - plo)];
             let cur = &mut rest[..hi + 1 - lo];
-            let cell = |j: usize| (ai - bb[j]).abs();
+            let cell = |j: usize| ai.cost(bb[j]) + penalty;
             let above = |j: usize| {
                 if j <= phi {
                     prev[j - plo]
@@ -158,7 +173,7 @@ impl CyclicDtw {
                 let up = &prev[lo + 1 - plo..=overlap_end - plo];
                 let costs = &bb[lo + 1..=overlap_end];
                 for (k, ((&d, &u), &c)) in diag.iter().zip(up).zip(costs).enumerate() {
-                    before = min(min(d, u), before) + (ai - c).abs();
+                    before = min(min(d, u), before) + (ai.cost(c) + penalty);
                     cur[k + 1] = before;
                 }
             }

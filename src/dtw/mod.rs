@@ -4,7 +4,15 @@
 //! alignment pins sample 0 of `a` to every sample `s` of `b` in turn (equivalently, aligns `a`
 //! with every rotation of `b`) and keeps the cheapest, exactly. Within one rotation the warping
 //! path runs from (0, 0) to (N − 1, M − 1) with the symmetric step pattern
-//! {(1, 0), (0, 1), (1, 1)}, each cell costing |a_i − b_j|.
+//! {(1, 0), (0, 1), (1, 1)}, each cell costing |a_i − b_j| (the L1 distance when the samples
+//! are feature vectors, see [`Sample`]).
+//!
+//! A step penalty λ ([`CyclicDtw::with_step_penalty`]) adds λ to every cell of a path. A
+//! path from (0, 0) to (N − 1, M − 1) with h horizontal or vertical steps has (N + M + h) / 2
+//! cells, so this is the same as charging λ/2 for each step that is not diagonal: it keeps
+//! the warp from stalling on one point while the other curve runs on (a degenerate warp that
+//! squeezes a whole wing onto one point), and because it is a per-cell cost the exact
+//! divide-and-conquer over rotations stays exact.
 //!
 //! The pair's two maps come from one path ([`Alignment::maps`]): each point is sent to the
 //! middle of the run of points it is matched with, so m_AB and m_BA describe the same
@@ -13,16 +21,45 @@
 mod brute;
 mod cdtw;
 
-pub use brute::align_cyclic_brute_force;
+pub use brute::{align_cyclic_brute_force, align_cyclic_brute_force_penalized};
 pub use cdtw::CyclicDtw;
 
 use crate::ContourMap;
 
+/// One sample of a signal DTW aligns, with the local cost of matching two samples.
+///
+/// Scalars (the paper's curvature) cost |a − b|; fixed-length feature vectors (curvature at
+/// several scales, [`crate::features`]) cost the L1 distance Σ_d |a_d − b_d|, which for one
+/// dimension is the same. The DTW code is generic over it, so the scalar case compiles to the
+/// same loop as before.
+pub trait Sample: Copy + Send + Sync {
+    /// The cost of matching `self` with `other`: symmetric, ≥ 0, 0 for equal samples.
+    fn cost(self, other: Self) -> f64;
+}
+
+impl Sample for f64 {
+    #[inline(always)]
+    fn cost(self, other: Self) -> f64 {
+        (self - other).abs()
+    }
+}
+
+impl<const D: usize> Sample for [f64; D] {
+    #[inline(always)]
+    fn cost(self, other: Self) -> f64 {
+        let mut total = 0.0;
+        for d in 0..D {
+            total += (self[d] - other[d]).abs();
+        }
+        total
+    }
+}
+
 /// The best cyclic alignment of two signals.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Alignment {
-    /// Sum of |a_i − b_j| along the path divided by N + M: a mean cost per step that does not
-    /// grow with the sampling.
+    /// Sum of the cell costs (sample cost plus the step penalty) along the path divided by
+    /// N + M: a mean cost per step that does not grow with the sampling.
     pub cost: f64,
     /// The rotation of `b` the path uses: cell `(i, j)` of the path matches `a[i]` with
     /// `b[(j + shift) mod M]`.
@@ -85,16 +122,16 @@ impl Alignment {
 /// assert_eq!(alignment.cost, 0.0);
 /// assert_eq!(alignment.shift, 4);
 /// ```
-pub fn align_cyclic(a: &[f64], b: &[f64]) -> Alignment {
+pub fn align_cyclic<S: Sample>(a: &[S], b: &[S]) -> Alignment {
     CyclicDtw::new().align(a, b)
 }
 
 impl CyclicDtw {
     /// [`align_cyclic`] with these buffers (reuse one per thread to avoid reallocating).
-    pub fn align(&mut self, a: &[f64], b: &[f64]) -> Alignment {
+    pub fn align<S: Sample>(&mut self, a: &[S], b: &[S]) -> Alignment {
         let costs = self.rotation_costs(a, b);
         let shift = best_rotation(&costs);
-        alignment_for(a, b, shift)
+        alignment_for(a, b, shift, self.penalty())
     }
 }
 
@@ -110,10 +147,10 @@ fn best_rotation(costs: &[f64]) -> usize {
 }
 
 /// The alignment of `a` with rotation `shift` of `b`, traced by a full linear DTW.
-fn alignment_for(a: &[f64], b: &[f64], shift: usize) -> Alignment {
+fn alignment_for<S: Sample>(a: &[S], b: &[S], shift: usize, penalty: f64) -> Alignment {
     let m = b.len();
-    let rotated: Vec<f64> = (0..m).map(|j| b[(j + shift) % m]).collect();
-    let (total, path) = linear_path(a, &rotated);
+    let rotated: Vec<S> = (0..m).map(|j| b[(j + shift) % m]).collect();
+    let (total, path) = linear_path(a, &rotated, penalty);
     Alignment {
         cost: total / (a.len() + m) as f64,
         shift,
@@ -122,14 +159,15 @@ fn alignment_for(a: &[f64], b: &[f64], shift: usize) -> Alignment {
     }
 }
 
-/// Linear DTW with its optimal path, ties broken towards the diagonal step, then the step
-/// that advances in `a`, so the path is deterministic.
-pub(crate) fn linear_path(a: &[f64], b: &[f64]) -> (f64, Vec<(u32, u32)>) {
+/// Linear DTW with its optimal path (each cell costing its sample cost plus `penalty`), ties
+/// broken towards the diagonal step, then the step that advances in `a`, so the path is
+/// deterministic.
+pub(crate) fn linear_path<S: Sample>(a: &[S], b: &[S], penalty: f64) -> (f64, Vec<(u32, u32)>) {
     let (n, m) = (a.len(), b.len());
     let mut table = vec![0.0; n * m];
     for i in 0..n {
         for j in 0..m {
-            let cell = (a[i] - b[j]).abs();
+            let cell = a[i].cost(b[j]) + penalty;
             table[i * m + j] = cell
                 + match (i, j) {
                     (0, 0) => 0.0f64,

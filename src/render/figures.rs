@@ -2,6 +2,7 @@
 
 use super::axes::nice_range;
 use super::canvas::Image;
+use super::graph::UsageGraph;
 use super::matrix::MatrixChart;
 use super::palette::{self, FINAL, INITIAL};
 use super::plot::{cumulative, stack_image, stack_svg, LineChart, Series};
@@ -15,6 +16,8 @@ pub enum Figure {
     Lines(Vec<LineChart>, u32, u32),
     /// A matrix chart.
     Matrix(MatrixChart, u32, u32),
+    /// A drawing of the usage graph.
+    Graph(UsageGraph, u32, u32),
 }
 
 impl Figure {
@@ -23,6 +26,7 @@ impl Figure {
         match self {
             Figure::Lines(charts, w, h) => stack_image(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_image(*w, *h),
+            Figure::Graph(graph, w, h) => graph.to_image(*w, *h),
         }
     }
 
@@ -31,12 +35,16 @@ impl Figure {
         match self {
             Figure::Lines(charts, w, h) => stack_svg(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_svg(*w, *h),
+            Figure::Graph(graph, w, h) => graph.to_svg(*w, *h),
         }
     }
 }
 
 /// Line plots' size in pixels.
 const LINE_SIZE: (u32, u32) = (640, 480);
+
+/// The usage graph's size in pixels.
+const GRAPH_SIZE: (u32, u32) = (720, 760);
 
 /// Which error of an [`Accuracy`] a plot shows.
 #[derive(Clone, Copy)]
@@ -198,7 +206,7 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     let usage = result.improvement.usage();
     let chart = MatrixChart::new(
         "Uses of each original map by the final maps (cf. paper Fig. 7c)",
-        names,
+        names.clone(),
         "final maps using it",
     )
     .with_integer(true)
@@ -208,6 +216,24 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     );
     let (w, h) = matrix_size(n, 1);
     out.push(("usage", Figure::Matrix(chart, w, h)));
+
+    // The drawing of `usage.dot`: the same 2n edges, the shapes in the order of `order.csv`.
+    let points: Vec<&[nalgebra::Point2<f64>]> = result
+        .shapes
+        .iter()
+        .map(|s| s.shape.points.as_slice())
+        .collect();
+    let graph = UsageGraph::new(
+        "Most-used original maps (usage.dot; cf. paper Fig. 7c)",
+        names,
+        crate::structure::usage_edges(n, &usage, 2 * n),
+    )
+    .with_order(crate::structure::collection_order(&points, &result.initial))
+    .with_outlines(points.iter().map(|p| p.to_vec()).collect());
+    out.push((
+        "usage_graph",
+        Figure::Graph(graph, GRAPH_SIZE.0, GRAPH_SIZE.1),
+    ));
 
     let rows: Vec<f64> = (0..iterations.len()).map(|k| k as f64).collect();
     let objective = LineChart::new(

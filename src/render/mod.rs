@@ -16,6 +16,7 @@
 //! | `plots/landmark_error_matrix.{png,svg}` | the same for landmark errors |
 //! | `plots/lp_costs.{png,svg}` | the first LP's edge costs |
 //! | `plots/usage.{png,svg}` | how many final maps use each original map |
+//! | `plots/usage_graph.{png,svg}` | the most-used original maps as a graph, shapes in seriated order ([`UsageGraph`]) |
 //! | `plots/iterations.{png,svg}` | LP objective, consistency and mean errors per iteration |
 //! | `transfer/SOURCE__TARGET.png` | label transfer for the chosen pairs ([`transfer`]) |
 //! | `report.html` | all of the above with the summary, iteration and pair tables |
@@ -38,6 +39,7 @@
 mod axes;
 mod canvas;
 mod figures;
+pub mod graph;
 mod matrix;
 mod outline;
 mod palette;
@@ -51,6 +53,7 @@ pub mod transfer;
 pub use axes::Frame;
 pub use canvas::{Image, BACKGROUND};
 pub use figures::{figures, Figure};
+pub use graph::{GraphLayout, UsageGraph};
 pub use matrix::MatrixChart;
 pub use outline::{thumbnail, Placement};
 pub use palette::{category, hue, viridis, Color, FINAL, INITIAL, OKABE_ITO};
@@ -240,7 +243,7 @@ pub fn transfer_image(result: &RunResult, s: usize, t: usize) -> Image {
 /// [`crate::pipeline::run`] always has both).
 ///
 /// # Complexity
-/// A few milliseconds per picture (0.15 s for 20 shapes, 29 files); the matrices and the pair
+/// A few milliseconds per picture (0.15 s for 20 shapes, 31 files); the matrices and the pair
 /// table grow with n².
 pub fn render_run(
     result: &RunResult,

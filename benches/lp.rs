@@ -1,0 +1,92 @@
+//! Problem 2 (the LP) and the 3-cycle costs that feed it, at n = 20, 50 and 100 shapes.
+//!
+//! Instances: DTW maps between the first n MPEG-7 outlines taken round-robin over the classes
+//! (as `examples/scale.rs` takes them), 128 points each, built once outside the timing loop.
+//! The native solver runs at every size; Clarabel only up to n = 50 (about 250 s at 100).
+//! `cargo bench --bench lp` (add `-- lp/native` to run one group).
+
+use contourmaps::consistency::cycles::{triangle_costs, TriangleCost};
+use contourmaps::consistency::lp::{solve_problem2, LpOptions, LpSolver};
+use contourmaps::{MapCollection, Metric};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::path::{Path, PathBuf};
+
+const POINTS: usize = 128;
+
+/// The first `n` MPEG-7 outlines, round-robin over the classes.
+fn mpeg7_files(n: usize) -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
+    let mut classes: Vec<PathBuf> = std::fs::read_dir(&root)
+        .expect("../shared/data/mpeg7 exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    classes.sort();
+    let per_class: Vec<Vec<PathBuf>> = classes
+        .iter()
+        .map(|c| {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(c)
+                .unwrap()
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+                .collect();
+            files.sort();
+            files
+        })
+        .collect();
+    let longest = per_class.iter().map(Vec::len).max().unwrap_or(0);
+    (0..longest)
+        .flat_map(|k| per_class.iter().filter_map(move |f| f.get(k).cloned()))
+        .take(n)
+        .collect()
+}
+
+/// DTW maps of `n` outlines and one metric per shape.
+fn instance(n: usize) -> (MapCollection, Vec<Metric>) {
+    let signals: Vec<Vec<f64>> = mpeg7_files(n)
+        .iter()
+        .map(|p| contourmaps::io::read_polyline(p).expect("mpeg7 outline"))
+        .map(|c| contourmaps::curvature(&contourmaps::resample(&c, POINTS), 0.01))
+        .collect();
+    let maps = contourmaps::pairwise_dtw(&signals, &|| {}).maps;
+    (maps, vec![Metric::Uniform { len: POINTS }; n])
+}
+
+fn bench_lp(c: &mut Criterion) {
+    let instances: Vec<(usize, Vec<TriangleCost>)> = [20, 50, 100]
+        .into_iter()
+        .map(|n| {
+            let (maps, metrics) = instance(n);
+            (n, triangle_costs(&maps, &metrics))
+        })
+        .collect();
+    let mut group = c.benchmark_group("lp");
+    group.sample_size(10);
+    for (n, triangles) in &instances {
+        for solver in [LpSolver::Native, LpSolver::Clarabel] {
+            if solver == LpSolver::Clarabel && *n > 50 {
+                continue;
+            }
+            let options = LpOptions::default().with_solver(solver);
+            group.bench_with_input(BenchmarkId::new(solver.name(), n), n, |bench, &n| {
+                bench.iter(|| solve_problem2(n, triangles, &options).unwrap())
+            });
+        }
+    }
+    group.finish();
+}
+
+fn bench_cycle_costs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("triangle_costs");
+    group.sample_size(10);
+    for n in [20, 50, 100] {
+        let (maps, metrics) = instance(n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |bench, _| {
+            bench.iter(|| triangle_costs(&maps, &metrics))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_lp, bench_cycle_costs);
+criterion_main!(benches);

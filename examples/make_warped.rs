@@ -1,0 +1,238 @@
+//! Collections with exact ground truth built from real outlines: each collection is one
+//! MPEG-7 outline bent by smooth random warps, so every point of every shape has a known
+//! counterpart on every other.
+//!
+//! ```text
+//! cargo run --release --example make_warped -- OUT [--classes apple,bat,...] [--count 16]
+//!     [--strength 0.5] [--seed 1] [--mpeg7 ../shared/data/mpeg7]
+//! ```
+//!
+//! Writes `OUT/CLASS/CLASS_NN.csv` (polyline), `CLASS_NN.labels.csv` and
+//! `CLASS_NN.landmarks.csv` for each class. A shape is the class's `-01` outline, densified to
+//! 400 vertices, then moved by x ↦ x + Σ_k a_k exp(−|x − c_k|² / 2σ_k²) (four Gaussian
+//! bumps, σ_k between 0.15 and 0.4 of the outline's diagonal, |a_k| up to `strength` × σ_k √e,
+//! so that `strength` bounds each bump's displacement gradient and a bump alone cannot fold
+//! the plane below 1; warps whose outline crosses itself are drawn again), then by a random
+//! similarity (any rotation, scale 0.5–2) and re-started at a random vertex. The landmarks
+//! are the images of eight base vertices equally spaced in arc length from the leftmost one;
+//! the labels split the outline into four parts of two landmark intervals each. Because the
+//! warp is a map of the plane, the truth is exact, not annotated.
+
+use contourmaps::io::find_crossing;
+use nalgebra::{Point2, Vector2};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Vertices of each warped outline.
+const VERTICES: usize = 400;
+/// Landmarks per outline, equally spaced in the base outline's arc length.
+const LANDMARKS: usize = 8;
+/// Labelled parts, each spanning `LANDMARKS / PARTS` landmark intervals.
+const PARTS: usize = 4;
+/// Gaussian bumps per warp.
+const BUMPS: usize = 4;
+/// Bump widths, as fractions of the outline's diagonal.
+const WIDTHS: (f64, f64) = (0.15, 0.4);
+
+/// splitmix64: a small deterministic stream, so the collections are reproducible.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn read_mpeg7(path: &Path) -> Vec<Point2<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let mut it = l
+                .split(',')
+                .map(|v| v.trim().parse::<f64>().expect("number"));
+            // The files are y down; flip so the outlines stand upright with y up.
+            Point2::new(it.next().expect("x"), -it.next().expect("y"))
+        })
+        .collect()
+}
+
+/// `count` points equally spaced in arc length along the closed polygon, from vertex 0.
+fn densify(polygon: &[Point2<f64>], count: usize) -> Vec<Point2<f64>> {
+    let n = polygon.len();
+    let lengths: Vec<f64> = (0..n)
+        .map(|i| (polygon[(i + 1) % n] - polygon[i]).norm())
+        .collect();
+    let total: f64 = lengths.iter().sum();
+    let mut out = Vec::with_capacity(count);
+    let (mut edge, mut start) = (0, 0.0);
+    for k in 0..count {
+        let s = total * k as f64 / count as f64;
+        while start + lengths[edge] < s {
+            start += lengths[edge];
+            edge += 1;
+        }
+        let t = (s - start) / lengths[edge].max(f64::MIN_POSITIVE);
+        out.push(polygon[edge] + (polygon[(edge + 1) % n] - polygon[edge]) * t);
+    }
+    out
+}
+
+struct Warp {
+    centres: Vec<Point2<f64>>,
+    amplitudes: Vec<Vector2<f64>>,
+    widths: Vec<f64>,
+}
+
+impl Warp {
+    fn random(rng: &mut Rng, lo: Point2<f64>, hi: Point2<f64>, strength: f64) -> Self {
+        let diagonal = (hi - lo).norm();
+        let mut warp = Warp {
+            centres: Vec::new(),
+            amplitudes: Vec::new(),
+            widths: Vec::new(),
+        };
+        for _ in 0..BUMPS {
+            let width = diagonal * rng.range(WIDTHS.0, WIDTHS.1);
+            // A bump's displacement gradient peaks at |a| / (σ √e).
+            let size = strength * width * std::f64::consts::E.sqrt() * rng.range(0.3, 1.0);
+            let angle = rng.range(0.0, std::f64::consts::TAU);
+            warp.centres
+                .push(Point2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y)));
+            warp.amplitudes
+                .push(Vector2::new(angle.cos(), angle.sin()) * size);
+            warp.widths.push(width);
+        }
+        warp
+    }
+
+    fn apply(&self, p: Point2<f64>) -> Point2<f64> {
+        let shift: Vector2<f64> = (0..self.centres.len())
+            .map(|k| {
+                let spread = 2.0 * self.widths[k] * self.widths[k];
+                self.amplitudes[k] * (-(p - self.centres[k]).norm_squared() / spread).exp()
+            })
+            .sum();
+        p + shift
+    }
+}
+
+fn bounds(points: &[Point2<f64>]) -> (Point2<f64>, Point2<f64>) {
+    points.iter().fold(
+        (
+            Point2::new(f64::MAX, f64::MAX),
+            Point2::new(f64::MIN, f64::MIN),
+        ),
+        |(lo, hi), p| {
+            (
+                Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
+                Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        },
+    )
+}
+
+fn write_class(
+    base: &[Point2<f64>],
+    class: &str,
+    out: &Path,
+    count: usize,
+    strength: f64,
+    rng: &mut Rng,
+) {
+    let folder = out.join(class);
+    std::fs::create_dir_all(&folder).expect("output folder");
+    // Start the base at its leftmost vertex so landmark 0 means the same in every class.
+    let leftmost = (0..base.len())
+        .min_by(|&a, &b| base[a].x.total_cmp(&base[b].x))
+        .expect("non-empty");
+    let mut base = base.to_vec();
+    base.rotate_left(leftmost);
+    let base = densify(&base, VERTICES);
+    let (lo, hi) = bounds(&base);
+    let mut written = 0;
+    let mut attempts = 0;
+    while written < count {
+        attempts += 1;
+        assert!(
+            attempts < 100 * count,
+            "{class}: warps keep crossing; lower --strength"
+        );
+        let warp = Warp::random(rng, lo, hi, strength);
+        let angle = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
+        let scale = 2f64.powf(rng.range(-1.0, 1.0));
+        let (sin, cos) = angle.sin_cos();
+        let place = |p: Point2<f64>| {
+            let q = warp.apply(p);
+            Point2::new(
+                scale * (cos * q.x - sin * q.y) + 500.0,
+                scale * (sin * q.x + cos * q.y) + 500.0,
+            )
+        };
+        let warped: Vec<Point2<f64>> = base.iter().map(|&p| place(p)).collect();
+        if find_crossing(&warped).is_some() {
+            continue;
+        }
+        written += 1;
+        let start = (rng.next() * VERTICES as f64) as usize % VERTICES;
+        let name = format!("{class}_{written:02}");
+        let mut outline = String::from("x,y\n");
+        for k in 0..VERTICES {
+            let p = warped[(start + k) % VERTICES];
+            writeln!(outline, "{:.4},{:.4}", p.x, p.y).expect("string");
+        }
+        let mut labels = String::from("x,y,label\n");
+        for (k, p) in warped.iter().enumerate() {
+            let part = k * PARTS / VERTICES;
+            writeln!(labels, "{:.4},{:.4},part_{}", p.x, p.y, part + 1).expect("string");
+        }
+        let mut landmarks = String::from("name,x,y\n");
+        for l in 0..LANDMARKS {
+            let p = warped[l * VERTICES / LANDMARKS];
+            writeln!(landmarks, "l{},{:.4},{:.4}", l + 1, p.x, p.y).expect("string");
+        }
+        for (suffix, text) in [
+            (".csv", outline),
+            (".labels.csv", labels),
+            (".landmarks.csv", landmarks),
+        ] {
+            let path = folder.join(format!("{name}{suffix}"));
+            std::fs::write(&path, text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
+    };
+    let out =
+        PathBuf::from(args.first().filter(|a| !a.starts_with("--")).expect(
+            "usage: make_warped OUT [--classes a,b] [--count 16] [--strength 0.5] [--seed 1]",
+        ));
+    let mpeg7 = value("--mpeg7")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7"));
+    let classes = value("--classes").unwrap_or_else(|| "apple,bat,beetle,bell".into());
+    let count: usize = value("--count").map_or(16, |v| v.parse().expect("--count"));
+    let strength: f64 = value("--strength").map_or(0.5, |v| v.parse().expect("--strength"));
+    let seed: u64 = value("--seed").map_or(1, |v| v.parse().expect("--seed"));
+    for (c, class) in classes.split(',').enumerate() {
+        let base = read_mpeg7(&mpeg7.join(class).join(format!("{class}-01.csv")));
+        let mut rng = Rng(seed.wrapping_mul(1_000_003).wrapping_add(c as u64));
+        write_class(&base, class, &out, count, strength, &mut rng);
+        println!("{class}: {count} shapes in {}", out.join(class).display());
+    }
+}

@@ -1,0 +1,373 @@
+//! Measures how right the maps are, not only how consistent: every configuration of the
+//! front end and the optimizer on collections with ground truth, and, for the paper's own
+//! configuration, where its errors are and what the LP does with them (docs/quality.md).
+//!
+//! ```text
+//! cargo run --release --example quality -- [--points 256] [--out DIR] COLLECTION...
+//! ```
+//!
+//! Each COLLECTION is a folder with labels and/or landmarks (`data/airplanes`, `data/morph`,
+//! or the warped MPEG-7 sets of `examples/make_warped.rs`). Prints two markdown tables and
+//! writes `quality.csv`, `analysis.csv` and `quality_cumulative.png` into DIR (default
+//! `quality/`).
+//!
+//! A map counts as wrong when its landmark error is 0.05 or more (its label error 0.1 or more
+//! without landmarks), an edge {i, j} as wrong when either of its maps is.
+
+use contourmaps::consistency::{ImproveOptions, Method};
+use contourmaps::eval::Accuracy;
+use contourmaps::features::Features;
+use contourmaps::io::{load_collection, LoadOptions};
+use contourmaps::pipeline::{run, NoProgress, RunOptions, RunResult};
+use contourmaps::render::{category, cumulative, LineChart, Series};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// A configuration: its name and its options at `points` points.
+fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
+    let base = RunOptions::default().with_points(points);
+    let paper = base.clone().with_step_penalty(0.0);
+    let floor = ImproveOptions::default().with_noise_floor(Some(0.25));
+    vec![
+        ("paper", paper.clone()),
+        ("paper + noise floor", paper.with_improve(floor.clone())),
+        ("step penalty 2", base.clone().with_step_penalty(2.0)),
+        (
+            "step penalty 2 + consensus",
+            base.clone()
+                .with_step_penalty(2.0)
+                .with_method(Method::LpConsensus),
+        ),
+        (
+            "step penalty 2 + noise floor",
+            base.clone().with_step_penalty(2.0).with_improve(floor),
+        ),
+        (
+            "multiscale + step penalty 2",
+            base.with_step_penalty(2.0)
+                .with_features(Features::MultiScale),
+        ),
+    ]
+}
+
+/// The error a map is judged by: landmark error when the collection has landmarks, else label.
+fn error(a: &Accuracy, landmarks: bool) -> Option<f64> {
+    if landmarks {
+        a.landmark
+    } else {
+        a.label
+    }
+}
+
+fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len().max(1) as f64
+}
+
+fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        m if m % 2 == 1 => v[m / 2],
+        m => 0.5 * (v[m / 2 - 1] + v[m / 2]),
+    }
+}
+
+/// P(score of a random wrong edge > score of a random right one): 1 is perfect blame, 0.5 none;
+/// NaN when either kind is missing.
+fn auc(wrong: &[f64], right: &[f64]) -> f64 {
+    if wrong.is_empty() || right.is_empty() {
+        return f64::NAN;
+    }
+    let mut total = 0.0;
+    for &w in wrong {
+        for &r in right {
+            total += if w > r {
+                1.0
+            } else if w == r {
+                0.5
+            } else {
+                0.0
+            };
+        }
+    }
+    total / (wrong.len() * right.len()) as f64
+}
+
+/// One collection under one configuration.
+struct Row {
+    errors_initial: Vec<f64>,
+    errors_final: Vec<f64>,
+    labels_initial: Vec<f64>,
+    labels_final: Vec<f64>,
+    consistency: (f64, f64),
+    seconds: f64,
+}
+
+impl Row {
+    fn of(result: &RunResult, landmarks: bool) -> Row {
+        let pick = |k: usize, lm: bool| -> Vec<f64> {
+            result.accuracy[k]
+                .iter()
+                .filter_map(|a| error(a, lm))
+                .collect()
+        };
+        let last = result.accuracy.len() - 1;
+        let iterations = &result.improvement.iterations;
+        Row {
+            errors_initial: pick(0, landmarks),
+            errors_final: pick(last, landmarks),
+            labels_initial: pick(0, false),
+            labels_final: pick(last, false),
+            consistency: (
+                iterations[0].consistency,
+                iterations.last().expect("one iteration").consistency,
+            ),
+            seconds: result.timings.dtw + result.timings.optimize,
+        }
+    }
+}
+
+/// Where the paper's configuration goes wrong on one collection.
+struct Analysis {
+    wrong_maps: f64,
+    triangles: [(usize, f64); 4],
+    blame_auc: f64,
+    reroutes: (usize, usize, usize),
+}
+
+fn analyse(result: &RunResult, landmarks: bool) -> Analysis {
+    let n = result.shapes.len();
+    let threshold = if landmarks { 0.05 } else { 0.1 };
+    let wrong_map = |k: usize, i: usize, j: usize| {
+        error(&result.accuracy[k][i * n + j], landmarks).is_some_and(|e| e >= threshold)
+    };
+    let wrong_edge = |i: usize, j: usize| wrong_map(0, i, j) || wrong_map(0, j, i);
+    let maps = n * (n - 1);
+    let wrong = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .filter(|&(i, j)| i != j && wrong_map(0, i, j))
+        .count();
+    let first = &result.improvement.iterations[0];
+    let mut by_wrong: [Vec<f64>; 4] = Default::default();
+    for t in &first.triangles {
+        let [i, j, k] = t.shapes;
+        let count = [wrong_edge(i, j), wrong_edge(j, k), wrong_edge(i, k)]
+            .iter()
+            .filter(|&&w| w)
+            .count();
+        by_wrong[count].push(t.cost);
+    }
+    let (mut blame_wrong, mut blame_right) = (Vec::new(), Vec::new());
+    for i in 0..n {
+        for j in i + 1..n {
+            let cost = first.lp.costs[i * n + j];
+            if wrong_edge(i, j) {
+                blame_wrong.push(cost);
+            } else {
+                blame_right.push(cost);
+            }
+        }
+    }
+    let mut reroutes = (0, 0, 0);
+    if result.accuracy.len() > 1 {
+        for i in 0..n {
+            for j in 0..n {
+                if i == j || first.paths.get(i * n + j).is_none_or(|p| p.len() <= 2) {
+                    continue;
+                }
+                let before = error(&result.accuracy[0][i * n + j], landmarks).unwrap_or(0.0);
+                let after = error(&result.accuracy[1][i * n + j], landmarks).unwrap_or(0.0);
+                if after < before - 0.01 {
+                    reroutes.0 += 1;
+                } else if after > before + 0.01 {
+                    reroutes.2 += 1;
+                } else {
+                    reroutes.1 += 1;
+                }
+            }
+        }
+    }
+    Analysis {
+        wrong_maps: wrong as f64 / maps as f64,
+        triangles: std::array::from_fn(|k| (by_wrong[k].len(), median(&by_wrong[k]))),
+        blame_auc: auc(&blame_wrong, &blame_right),
+        reroutes,
+    }
+}
+
+fn below(values: &[f64], limit: f64) -> f64 {
+    values.iter().filter(|&&e| e < limit).count() as f64 / values.len().max(1) as f64
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut points = 256;
+    let mut out = PathBuf::from("quality");
+    let mut folders = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--points" => points = it.next().and_then(|v| v.parse().ok()).expect("--points N"),
+            "--out" => out = PathBuf::from(it.next().expect("--out DIR")),
+            _ => folders.push(PathBuf::from(a)),
+        }
+    }
+    assert!(
+        !folders.is_empty(),
+        "usage: quality [--points N] [--out DIR] COLLECTION..."
+    );
+    std::fs::create_dir_all(&out).expect("output folder");
+    let configs = configurations(points);
+    let mut table = String::from(
+        "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
+         below_0_05_final,label_error_initial,label_error_final,consistency_initial,\
+         consistency_final,seconds\n",
+    );
+    let mut analysis_csv = String::from(
+        "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
+         median_cost_1_wrong,triangles_2_wrong,median_cost_2_wrong,triangles_3_wrong,\
+         median_cost_3_wrong,blame_auc,reroutes_better,reroutes_same,reroutes_worse\n",
+    );
+    let mut pooled: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); configs.len()];
+    let mut per_config: Vec<Vec<Row>> = (0..configs.len()).map(|_| Vec::new()).collect();
+    println!("| collection | wrong DTW maps | C_γ median, triangles with 0 / 1 / 2 / 3 wrong edges | LP blame AUC | first reroutes better / same / worse |");
+    println!("|---|---|---|---|---|");
+    for folder in &folders {
+        // The folder and its parent: warped sets of one class at two strengths share a name.
+        let name = folder
+            .components()
+            .rev()
+            .take(2)
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect::<Vec<_>>()
+            .join("/");
+        let collection = load_collection(folder, &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{}: {}", folder.display(), e.full_message()));
+        for (c, (config, options)) in configs.iter().enumerate() {
+            let result = run(&collection, options, &NoProgress)
+                .unwrap_or_else(|e| panic!("{name}: {}", e.full_message()));
+            if !result.has_truth() {
+                eprintln!("{name}: no labels or landmarks, skipped");
+                break;
+            }
+            let landmarks = result.accuracy[0].iter().any(|a| a.landmark.is_some());
+            let row = Row::of(&result, landmarks);
+            if c == 0 {
+                let a = analyse(&result, landmarks);
+                let t = a.triangles;
+                let cost = |v: f64| {
+                    if v.is_nan() {
+                        "–".to_string()
+                    } else {
+                        format!("{v:.4}")
+                    }
+                };
+                println!(
+                    "| {name} | {:.0}% | {} / {} / {} / {} ({} / {} / {} / {}) | {} | {} / {} / {} |",
+                    100.0 * a.wrong_maps,
+                    cost(t[0].1), cost(t[1].1), cost(t[2].1), cost(t[3].1),
+                    t[0].0, t[1].0, t[2].0, t[3].0,
+                    if a.blame_auc.is_nan() { "–".to_string() } else { format!("{:.2}", a.blame_auc) },
+                    a.reroutes.0, a.reroutes.1, a.reroutes.2
+                );
+                let _ = writeln!(
+                    analysis_csv,
+                    "{name},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    a.wrong_maps,
+                    t[0].0,
+                    t[0].1,
+                    t[1].0,
+                    t[1].1,
+                    t[2].0,
+                    t[2].1,
+                    t[3].0,
+                    t[3].1,
+                    a.blame_auc,
+                    a.reroutes.0,
+                    a.reroutes.1,
+                    a.reroutes.2
+                );
+            }
+            let _ = writeln!(
+                table,
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{}",
+                row.errors_final.len(),
+                mean(&row.errors_initial),
+                mean(&row.errors_final),
+                below(&row.errors_initial, 0.05),
+                below(&row.errors_final, 0.05),
+                mean(&row.labels_initial),
+                mean(&row.labels_final),
+                row.consistency.0,
+                row.consistency.1,
+                row.seconds
+            );
+            pooled[c].0.extend(&row.errors_initial);
+            pooled[c].1.extend(&row.errors_final);
+            per_config[c].push(row);
+        }
+    }
+    println!();
+    println!("| configuration | error, DTW maps → final (mean over collections) | maps < 0.05 | label error | collections made worse | seconds |");
+    println!("|---|---|---|---|---|---|");
+    for ((config, _), rows) in configs.iter().zip(&per_config) {
+        let m = |f: &dyn Fn(&Row) -> f64| mean(&rows.iter().map(f).collect::<Vec<_>>());
+        let worse = rows
+            .iter()
+            .filter(|r| mean(&r.errors_final) > 1.02 * mean(&r.errors_initial) + 1e-4)
+            .count();
+        println!(
+            "| {config} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} |",
+            m(&|r| mean(&r.errors_initial)),
+            m(&|r| mean(&r.errors_final)),
+            100.0 * m(&|r| below(&r.errors_initial, 0.05)),
+            100.0 * m(&|r| below(&r.errors_final, 0.05)),
+            m(&|r| mean(&r.labels_initial)),
+            m(&|r| mean(&r.labels_final)),
+            rows.len(),
+            m(&|r| r.seconds),
+        );
+    }
+    // Curves are cut at the top of the axes (the chart does not clip), and the noise-floor
+    // variants, which lie on top of their plain twins, are left out.
+    let top = 0.2;
+    let clip = |errors: &[f64]| -> Vec<(f64, f64)> {
+        cumulative(errors)
+            .into_iter()
+            .map(|(x, y)| (x, y.min(top)))
+            .collect()
+    };
+    let mut chart = LineChart::new(
+        format!("maps of {} collections, by configuration", folders.len()),
+        "fraction of maps",
+        "landmark error",
+    )
+    .with_x_range(0.0, 1.0)
+    .with_y_range(0.0, top);
+    for (k, ((config, _), (initial, last))) in configs.iter().zip(&pooled).enumerate() {
+        if config.contains("noise floor") {
+            continue;
+        }
+        if k == 0 || k == 2 {
+            chart = chart.with_series(
+                Series::new(format!("{config}, DTW maps"), category(k), clip(initial)).dashed(),
+            );
+        }
+        chart = chart.with_series(Series::new(*config, category(k), clip(last)));
+    }
+    for (file, bytes) in [
+        ("quality.csv", table.into_bytes()),
+        ("analysis.csv", analysis_csv.into_bytes()),
+        ("quality_cumulative.png", chart.to_image(1100, 600).to_png()),
+    ] {
+        std::fs::write(out.join(file), bytes).expect("write output");
+    }
+    eprintln!(
+        "wrote quality.csv, analysis.csv, quality_cumulative.png in {}",
+        out.display()
+    );
+}

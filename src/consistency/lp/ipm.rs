@@ -1,0 +1,756 @@
+//! A dedicated interior-point solver for the covering LP of Problem 2.
+//!
+//! The LP is `minimize wᵀx subject to Ax ≥ b, x ≥ 0`, where every row of `A` holds three ones
+//! (the three edges of a triangle) and `b > 0`. It has few variables (one per edge, n²/2 for a
+//! complete collection) and many rows (one per triangle, up to n³/6), which is exactly the shape
+//! a primal–dual interior-point method handles well when its Newton systems are reduced to the
+//! *edge space*: with `D = Y S⁻¹` (row duals over row slacks) every step solves
+//!
+//! ```text
+//! M dx = r,    M = Aᵀ D A + X⁻¹ Z,
+//! ```
+//!
+//! a symmetric positive definite matrix of the size of the edge set. `M` is assembled by
+//! scattering each row's 3 × 3 outer product (O(rows), never touching `A` as a matrix), and
+//! factorised once per iteration with faer's blocked, parallel Cholesky; the predictor, the
+//! corrector and the refinement steps all reuse that factor, so one iteration costs one
+//! factorisation (about nv³/3 flops) plus a few O(rows + nv²) passes.
+//!
+//! The method is Mehrotra's predictor–corrector with up to two of Gondzio's centrality
+//! correctors and separate primal and dual step lengths, started from a point that is primal
+//! and dual feasible (x = 1 covers every row of the scaled problem; y is chosen so that
+//! Aᵀy ≤ w/2), on a problem scaled so that max b = max w = 1. It stops when the relative duality
+//! gap and both relative infeasibilities are below [`IpmOptions::tolerance`] (1e-9), so the
+//! objective agrees with the true optimum to about that tolerance (measured: 1e-11 against
+//! Clarabel on DTW instances).
+//!
+//! Mixed precision: while the iterate is far from the optimum, M is well conditioned once
+//! scaled to a unit diagonal, so it is factorised in f32 (twice the flop rate of f64, half the
+//! memory traffic) and the f32 factor only preconditions conjugate gradients run in f64 against
+//! the exact M (from the rows, O(rows) per product). When the f32 factor breaks down or CG
+//! needs more than [`MAX_CG`] steps, M is factorised in f64 from then on. At n = 100 (4,950
+//! edges) about two thirds of the iterations run in f32.
+//!
+//! Everything but the factorisation and the triangular solves runs sequentially in a fixed
+//! order, and faer's Cholesky partitions its work without splitting any dot product across
+//! threads, so the result is bitwise the same for any rayon thread count.
+
+// The iteration updates up to eight parallel arrays per index; indexed loops say that more
+// plainly than nested zips.
+#![allow(clippy::needless_range_loop)]
+
+use crate::{Error, Result};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::{Conj, Mat, MatMut, Par};
+
+/// Settings of the interior-point method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct IpmOptions {
+    /// Stop when the relative duality gap and the relative primal and dual infeasibilities are
+    /// all below this.
+    pub tolerance: f64,
+    /// Give up (with an error) after this many iterations.
+    pub max_iterations: usize,
+    /// Most Gondzio centrality correctors per iteration.
+    pub correctors: usize,
+}
+
+impl Default for IpmOptions {
+    fn default() -> Self {
+        IpmOptions {
+            tolerance: 1e-9,
+            max_iterations: 100,
+            correctors: 2,
+        }
+    }
+}
+
+/// What the interior-point method returns.
+#[derive(Debug, Clone)]
+pub(crate) struct IpmSolution {
+    /// The primal optimum x (in the problem's own units, not clipped).
+    pub x: Vec<f64>,
+    /// Row duals y at the optimum (in the problem's own units).
+    #[allow(dead_code)]
+    pub y: Vec<f64>,
+    /// Interior-point iterations (one Cholesky factorisation each).
+    #[allow(dead_code)]
+    pub iterations: usize,
+}
+
+/// The scaled LP, with its rows' edges sorted increasingly.
+struct Scaled {
+    /// Objective weights over max w.
+    w: Vec<f64>,
+    /// Each row's three edges, increasing.
+    rows: Vec<[u32; 3]>,
+    /// Right-hand sides over max b.
+    b: Vec<f64>,
+}
+
+impl Scaled {
+    /// out = A v (one sum of three entries per row).
+    fn mul(&self, v: &[f64], out: &mut [f64]) {
+        for (o, r) in out.iter_mut().zip(&self.rows) {
+            *o = v[r[0] as usize] + v[r[1] as usize] + v[r[2] as usize];
+        }
+    }
+
+    /// out = Aᵀ u (each row's value scattered onto its three edges, in row order).
+    fn mul_t(&self, u: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for (&u, r) in u.iter().zip(&self.rows) {
+            for &e in r {
+                out[e as usize] += u;
+            }
+        }
+    }
+}
+
+/// Buffers of one solve, allocated once.
+struct Work {
+    /// x, z: per variable; s, y: per row.
+    x: Vec<f64>,
+    z: Vec<f64>,
+    s: Vec<f64>,
+    y: Vec<f64>,
+    /// Residuals: r_p = b − Ax + s (rows), r_d = w − Aᵀy − z (variables).
+    rp: Vec<f64>,
+    rd: Vec<f64>,
+    /// D = y / s (rows) and X⁻¹Z (variables): the weights of `M`.
+    d: Vec<f64>,
+    diag: Vec<f64>,
+    /// The affine (predictor) direction, then the combined direction.
+    dx: Vec<f64>,
+    ds: Vec<f64>,
+    dy: Vec<f64>,
+    dz: Vec<f64>,
+    ax: Vec<f64>,
+    az: Vec<f64>,
+    ay: Vec<f64>,
+    as_: Vec<f64>,
+    /// Complementarity right-hand sides of the Newton system.
+    rxz: Vec<f64>,
+    rsy: Vec<f64>,
+    /// Scratch per row and per variable.
+    row_tmp: Vec<f64>,
+    var_tmp: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+/// The correction Gondzio's corrector adds to a complementarity product `v` that a trial step
+/// would leave outside [0.1, 10] × `target`.
+fn centring(v: f64, target: f64) -> f64 {
+    if v < 0.1 * target {
+        0.1 * target - v
+    } else if v > 10.0 * target {
+        (10.0 * target - v).max(-10.0 * target)
+    } else {
+        0.0
+    }
+}
+
+impl Work {
+    /// The largest primal and dual steps along (dx, ds) and (dz, dy) that keep x, s, z, y ≥ 0.
+    fn max_steps(&self) -> (f64, f64) {
+        (
+            max_step(&self.x, &self.dx).min(max_step(&self.s, &self.ds)),
+            max_step(&self.z, &self.dz).min(max_step(&self.y, &self.dy)),
+        )
+    }
+}
+
+/// Largest α ≤ 1 with v + α dv ≥ 0.
+fn max_step(v: &[f64], dv: &[f64]) -> f64 {
+    v.iter()
+        .zip(dv)
+        .filter(|(_, &d)| d < 0.0)
+        .map(|(&v, &d)| -v / d)
+        .fold(1.0, f64::min)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm_inf(a: &[f64]) -> f64 {
+    a.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// How the normal equations are solved this iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Factor {
+    /// `l64` holds the f64 Cholesky factor of M: solve plus iterative refinement.
+    Double,
+    /// `l32` holds the f32 Cholesky factor of the Jacobi-scaled M, and `l64` still holds M:
+    /// preconditioned conjugate gradients in f64.
+    Single,
+}
+
+/// The normal matrix, its factor, and the buffers of solving with it.
+struct Normal {
+    /// Lower triangle of `M`, then (in [`Factor::Double`] mode) its Cholesky factor in place.
+    l64: Mat<f64>,
+    /// The f32 Cholesky factor of S M S, S = diag(M)^(-1/2), in [`Factor::Single`] mode.
+    l32: Mat<f32>,
+    /// S.
+    scale: Vec<f64>,
+    mode: Factor,
+    /// Whether f32 factors are still worth trying (cleared once PCG fails to converge: M only
+    /// gets worse conditioned as the iteration proceeds).
+    try_single: bool,
+    par: Par,
+    mem: MemBuffer,
+    /// PCG and refinement buffers.
+    r: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+    z32: Vec<f32>,
+    rows: Vec<f64>,
+    /// Statistics: f32 and f64 factorisations, PCG iterations.
+    pub singles: usize,
+    pub doubles: usize,
+    pub cg_iterations: usize,
+}
+
+/// Most PCG iterations before falling back to an f64 factorisation.
+const MAX_CG: usize = 12;
+/// Newton systems are solved until the x-weighted residual is this fraction of μ.
+const RESIDUAL_OVER_MU: f64 = 1e-4;
+
+/// max_i |r_i x_i|: the error a residual r of the normal equations puts into the
+/// complementarity equations X dz + Z dx = r_xz.
+fn weighted_norm(r: &[f64], x: &[f64]) -> f64 {
+    r.iter().zip(x).fold(0.0, |m, (r, x)| m.max((r * x).abs()))
+}
+
+impl Normal {
+    fn new(nv: usize, m: usize) -> Self {
+        let par = Par::rayon(rayon::current_num_threads().max(1));
+        let req = llt::factor::cholesky_in_place_scratch::<f64>(nv, par, Default::default())
+            .or(llt::solve::solve_in_place_scratch::<f64>(nv, 1, par));
+        Normal {
+            l64: Mat::zeros(nv, nv),
+            l32: Mat::zeros(nv, nv),
+            scale: vec![0.0; nv],
+            mode: Factor::Double,
+            try_single: true,
+            par,
+            mem: MemBuffer::new(req),
+            r: vec![0.0; nv],
+            p: vec![0.0; nv],
+            q: vec![0.0; nv],
+            z32: vec![0.0; nv],
+            rows: vec![0.0; m],
+            singles: 0,
+            doubles: 0,
+            cg_iterations: 0,
+        }
+    }
+
+    /// Factorises M = AᵀDA + diag: in f32 (of the Jacobi-scaled M, assembled directly in f32)
+    /// while that is accurate enough for PCG to converge quickly, else in f64. Pivots that
+    /// round-off drives to (near) zero are replaced by a huge value, which sets that
+    /// component of the solution to about zero — the usual safeguard of interior-point codes
+    /// near the optimum, where `M` is very ill-conditioned; refinement or PCG against the true
+    /// `M` repairs the rest.
+    fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
+        if self.try_single {
+            if self.factor_single(lp, d, diag) {
+                self.mode = Factor::Single;
+                self.singles += 1;
+                return Ok(());
+            }
+            self.try_single = false;
+        }
+        self.factor_double(lp, d, diag)
+    }
+
+    /// Assembles S M S in f32 (unit diagonal; off-diagonal entries d_γ s_a s_b, one term each
+    /// for a complete graph) and factorises it; false when a pivot breaks down.
+    fn factor_single(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
+        let nv = diag.len();
+        self.scale.copy_from_slice(diag);
+        for (&d, r) in d.iter().zip(&lp.rows) {
+            for &e in r {
+                self.scale[e as usize] += d;
+            }
+        }
+        for v in &mut self.scale {
+            *v = 1.0 / v.sqrt();
+        }
+        for j in 0..nv {
+            let col = self.l32.col_as_slice_mut(j);
+            col[j..].fill(0.0);
+            col[j] = 1.0;
+        }
+        for (&d, r) in d.iter().zip(&lp.rows) {
+            let [a, b, c] = r.map(|e| e as usize);
+            let (sa, sb, sc) = (d * self.scale[a], self.scale[b], self.scale[c]);
+            let col = self.l32.col_as_slice_mut(a);
+            col[b] += (sa * sb) as f32;
+            col[c] += (sa * sc) as f32;
+            self.l32.col_as_slice_mut(b)[c] += (d * sb * sc) as f32;
+        }
+        let regularization = LltRegularization {
+            dynamic_regularization_delta: 1e8f32,
+            dynamic_regularization_epsilon: 1e-6f32,
+        };
+        llt::factor::cholesky_in_place(
+            self.l32.as_mut(),
+            regularization,
+            self.par,
+            MemStack::new(&mut self.mem),
+            Default::default(),
+        )
+        .is_ok()
+            && (0..nv).all(|j| {
+                let p = self.l32[(j, j)];
+                p.is_finite() && p > 0.0
+            })
+    }
+
+    /// Assembles M in f64 (lower triangle) and factorises it in place.
+    fn factor_double(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
+        let nv = diag.len();
+        for j in 0..nv {
+            let col = self.l64.col_as_slice_mut(j);
+            col[j..].fill(0.0);
+            col[j] = diag[j];
+        }
+        for (&d, r) in d.iter().zip(&lp.rows) {
+            let [a, b, c] = r.map(|e| e as usize);
+            let col = self.l64.col_as_slice_mut(a);
+            col[a] += d;
+            col[b] += d;
+            col[c] += d;
+            let col = self.l64.col_as_slice_mut(b);
+            col[b] += d;
+            col[c] += d;
+            self.l64.col_as_slice_mut(c)[c] += d;
+        }
+        let max_diag = (0..nv).map(|j| self.l64[(j, j)]).fold(0.0, f64::max);
+        let regularization = LltRegularization {
+            dynamic_regularization_delta: 1e64 * max_diag.max(1.0),
+            dynamic_regularization_epsilon: 1e-30 * max_diag,
+        };
+        llt::factor::cholesky_in_place(
+            self.l64.as_mut(),
+            regularization,
+            self.par,
+            MemStack::new(&mut self.mem),
+            Default::default(),
+        )
+        .map_err(|e| Error::Lp(format!("normal equations: {e:?}")))?;
+        self.mode = Factor::Double;
+        self.doubles += 1;
+        Ok(())
+    }
+
+    /// out = M v, from the rows (exact, whatever the factor holds).
+    fn mul(&mut self, lp: &Scaled, d: &[f64], diag: &[f64], v: &[f64], out: &mut [f64]) {
+        lp.mul(v, &mut self.rows);
+        for (t, &d) in self.rows.iter_mut().zip(d) {
+            *t *= d;
+        }
+        lp.mul_t(&self.rows, out);
+        for ((o, &g), &v) in out.iter_mut().zip(diag).zip(v) {
+            *o += g * v;
+        }
+    }
+
+    /// v ← L⁻ᵀ L⁻¹ v with the f64 factor.
+    fn solve_double(&mut self, v: &mut [f64]) {
+        let n = v.len();
+        llt::solve::solve_in_place_with_conj(
+            self.l64.as_ref(),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(v, n, 1),
+            self.par,
+            MemStack::new(&mut self.mem),
+        );
+    }
+
+    /// out = S (L₃₂ L₃₂ᵀ)⁻¹ S v: the preconditioner of [`Factor::Single`] mode. S v is scaled to
+    /// a unit maximum before rounding to f32 (and back after), so tiny residuals late in CG
+    /// neither underflow nor lose digits.
+    fn precondition(&mut self, v: &[f64], out: &mut [f64]) {
+        let n = v.len();
+        let size = v
+            .iter()
+            .zip(&self.scale)
+            .fold(0.0f64, |m, (v, s)| m.max((v * s).abs()));
+        if size == 0.0 || !size.is_finite() {
+            out.fill(0.0);
+            return;
+        }
+        for i in 0..n {
+            self.z32[i] = (v[i] * self.scale[i] / size) as f32;
+        }
+        llt::solve::solve_in_place_with_conj(
+            self.l32.as_ref(),
+            Conj::No,
+            MatMut::from_column_major_slice_mut(&mut self.z32, n, 1),
+            self.par,
+            MemStack::new(&mut self.mem),
+        );
+        for i in 0..n {
+            out[i] = self.z32[i] as f64 * self.scale[i] * size;
+        }
+    }
+
+    /// Solves M v = rhs until the residual, weighted by x, is at most `target`: the direction's
+    /// error then lands in the complementarity equations only (see [`direction`]), where an
+    /// error well below μ does not slow the iteration. In f64 mode: the factor's solution plus
+    /// up to two refinement steps. In f32 mode: PCG from v = 0; when it has not converged
+    /// after [`MAX_CG`] steps, M is factorised in f64 after all (and f32 is not tried again in
+    /// this solve of the LP, since M only gets worse conditioned).
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &mut self,
+        lp: &Scaled,
+        d: &[f64],
+        diag: &[f64],
+        rhs: &[f64],
+        x: &[f64],
+        target: f64,
+        v: &mut [f64],
+    ) -> Result<()> {
+        if self.mode == Factor::Single {
+            if self.pcg(lp, d, diag, rhs, x, target, v) {
+                return Ok(());
+            }
+            self.try_single = false;
+            self.factor_double(lp, d, diag)?;
+        }
+        v.copy_from_slice(rhs);
+        self.solve_double(v);
+        let mut r = std::mem::take(&mut self.r);
+        for _ in 0..2 {
+            self.mul(lp, d, diag, v, &mut r);
+            for (r, &b) in r.iter_mut().zip(rhs) {
+                *r = b - *r;
+            }
+            if weighted_norm(&r, x) <= target {
+                break;
+            }
+            self.solve_double(&mut r);
+            for (v, &r) in v.iter_mut().zip(&r) {
+                *v += r;
+            }
+        }
+        self.r = r;
+        Ok(())
+    }
+
+    /// Preconditioned conjugate gradients from v = 0; true when the x-weighted residual
+    /// reached `target` within [`MAX_CG`] steps.
+    #[allow(clippy::too_many_arguments)]
+    fn pcg(
+        &mut self,
+        lp: &Scaled,
+        d: &[f64],
+        diag: &[f64],
+        rhs: &[f64],
+        x: &[f64],
+        target: f64,
+        v: &mut [f64],
+    ) -> bool {
+        let mut r = std::mem::take(&mut self.r);
+        let mut p = std::mem::take(&mut self.p);
+        let mut q = std::mem::take(&mut self.q);
+        v.fill(0.0);
+        r.copy_from_slice(rhs);
+        let mut converged = weighted_norm(&r, x) <= target;
+        if !converged {
+            // The preconditioned residual lives in q until p is formed.
+            self.precondition(&r, &mut q);
+            p.copy_from_slice(&q);
+            let mut rz = dot(&r, &q);
+            for _ in 0..MAX_CG {
+                self.cg_iterations += 1;
+                self.mul(lp, d, diag, &p, &mut q);
+                let alpha = rz / dot(&p, &q);
+                if !(alpha.is_finite() && alpha > 0.0) {
+                    // Breakdown (a residual at round-off level): let f64 take over.
+                    break;
+                }
+                for i in 0..v.len() {
+                    v[i] += alpha * p[i];
+                    r[i] -= alpha * q[i];
+                }
+                if weighted_norm(&r, x) <= target {
+                    converged = true;
+                    break;
+                }
+                self.precondition(&r, &mut q);
+                let rz_next = dot(&r, &q);
+                let beta = rz_next / rz;
+                rz = rz_next;
+                for i in 0..p.len() {
+                    p[i] = q[i] + beta * p[i];
+                }
+            }
+        }
+        self.r = r;
+        self.p = p;
+        self.q = q;
+        converged
+    }
+}
+
+/// Solves `minimize wᵀx s.t. x_a + x_b + x_c ≥ b_γ for every row γ = ([a, b, c], b_γ), x ≥ 0`
+/// with `b_γ > 0` and `w > 0`.
+///
+/// # Errors
+/// [`Error::Lp`] when the iteration limit is reached or the normal equations break down.
+pub(crate) fn solve(
+    weights: &[f64],
+    rows: &[([usize; 3], f64)],
+    options: &IpmOptions,
+) -> Result<IpmSolution> {
+    let nv = weights.len();
+    let m = rows.len();
+    if m == 0 {
+        return Ok(IpmSolution {
+            x: vec![0.0; nv],
+            y: Vec::new(),
+            iterations: 0,
+        });
+    }
+    let w_scale = weights.iter().copied().fold(0.0, f64::max);
+    let b_scale = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+    if !(w_scale > 0.0 && b_scale > 0.0 && w_scale.is_finite() && b_scale.is_finite()) {
+        return Err(Error::Lp(
+            "weights and right-hand sides must be positive".into(),
+        ));
+    }
+    let lp = Scaled {
+        w: weights.iter().map(|w| w / w_scale).collect(),
+        rows: rows
+            .iter()
+            .map(|(r, _)| {
+                let mut r = r.map(|e| e as u32);
+                r.sort_unstable();
+                r
+            })
+            .collect(),
+        b: rows.iter().map(|r| r.1 / b_scale).collect(),
+    };
+    let mut k = Work {
+        x: vec![1.0; nv],
+        z: vec![0.0; nv],
+        s: vec![0.0; m],
+        y: vec![0.0; m],
+        rp: vec![0.0; m],
+        rd: vec![0.0; nv],
+        d: vec![0.0; m],
+        diag: vec![0.0; nv],
+        dx: vec![0.0; nv],
+        ds: vec![0.0; m],
+        dy: vec![0.0; m],
+        dz: vec![0.0; nv],
+        ax: vec![0.0; nv],
+        az: vec![0.0; nv],
+        ay: vec![0.0; m],
+        as_: vec![0.0; m],
+        rxz: vec![0.0; nv],
+        rsy: vec![0.0; m],
+        row_tmp: vec![0.0; m],
+        var_tmp: vec![0.0; nv],
+        rhs: vec![0.0; nv],
+    };
+    start(&lp, &mut k);
+    let mut normal = Normal::new(nv, m);
+    let total = (nv + m) as f64;
+    for iteration in 0..options.max_iterations {
+        // Residuals and the stopping test.
+        lp.mul(&k.x, &mut k.row_tmp);
+        for r in 0..m {
+            k.rp[r] = lp.b[r] - k.row_tmp[r] + k.s[r];
+        }
+        lp.mul_t(&k.y, &mut k.var_tmp);
+        for e in 0..nv {
+            k.rd[e] = lp.w[e] - k.var_tmp[e] - k.z[e];
+        }
+        let primal = dot(&lp.w, &k.x);
+        let dual = dot(&lp.b, &k.y);
+        let mu = (dot(&k.x, &k.z) + dot(&k.s, &k.y)) / total;
+        let gap = (primal - dual).abs() / primal.abs().max(dual.abs()).max(1e-300);
+        let pinf = norm_inf(&k.rp) / (1.0 + 1.0);
+        let dinf = norm_inf(&k.rd) / (1.0 + 1.0);
+        if gap <= options.tolerance && pinf <= options.tolerance && dinf <= options.tolerance {
+            return Ok(IpmSolution {
+                x: k.x.iter().map(|x| x * b_scale).collect(),
+                y: k.y.iter().map(|y| y * w_scale).collect(),
+                iterations: iteration,
+            });
+        }
+        // Normal matrix.
+        for r in 0..m {
+            k.d[r] = k.y[r] / k.s[r];
+        }
+        for e in 0..nv {
+            k.diag[e] = k.z[e] / k.x[e];
+        }
+        normal.factor(&lp, &k.d, &k.diag)?;
+
+        // Predictor: the affine-scaling direction.
+        for e in 0..nv {
+            k.rxz[e] = -k.x[e] * k.z[e];
+        }
+        for r in 0..m {
+            k.rsy[r] = -k.s[r] * k.y[r];
+        }
+        direction(&lp, &mut k, &mut normal, mu, false)?;
+        let alpha_p = max_step(&k.x, &k.ax).min(max_step(&k.s, &k.as_));
+        let alpha_d = max_step(&k.z, &k.az).min(max_step(&k.y, &k.ay));
+        let mut mu_aff = 0.0;
+        for e in 0..nv {
+            mu_aff += (k.x[e] + alpha_p * k.ax[e]) * (k.z[e] + alpha_d * k.az[e]);
+        }
+        for r in 0..m {
+            mu_aff += (k.s[r] + alpha_p * k.as_[r]) * (k.y[r] + alpha_d * k.ay[r]);
+        }
+        mu_aff /= total;
+        let sigma = (mu_aff / mu).powi(3).min(1.0);
+
+        // Corrector: centring plus the second-order term of the predictor.
+        for e in 0..nv {
+            k.rxz[e] = sigma * mu - k.x[e] * k.z[e] - k.ax[e] * k.az[e];
+        }
+        for r in 0..m {
+            k.rsy[r] = sigma * mu - k.s[r] * k.y[r] - k.as_[r] * k.ay[r];
+        }
+        direction(&lp, &mut k, &mut normal, mu, true)?;
+        let (mut alpha_p, mut alpha_d) = k.max_steps();
+        // Gondzio's centrality correctors: aim at a somewhat longer step, push the products
+        // that step would leave far outside [0.1, 10] σμ back into that box, and keep the
+        // corrected direction while it lengthens the step. Each costs one solve with the
+        // factor already at hand.
+        for _ in 0..options.correctors {
+            if alpha_p.min(alpha_d) >= 1.0 {
+                break;
+            }
+            let trial_p = (1.5 * alpha_p + 0.2).min(1.0);
+            let trial_d = (1.5 * alpha_d + 0.2).min(1.0);
+            let target = sigma * mu;
+            k.ax.copy_from_slice(&k.dx);
+            k.az.copy_from_slice(&k.dz);
+            k.as_.copy_from_slice(&k.ds);
+            k.ay.copy_from_slice(&k.dy);
+            for e in 0..nv {
+                let v = (k.x[e] + trial_p * k.dx[e]) * (k.z[e] + trial_d * k.dz[e]);
+                k.rxz[e] += centring(v, target);
+            }
+            for r in 0..m {
+                let v = (k.s[r] + trial_p * k.ds[r]) * (k.y[r] + trial_d * k.dy[r]);
+                k.rsy[r] += centring(v, target);
+            }
+            direction(&lp, &mut k, &mut normal, mu, true)?;
+            let (p, d) = k.max_steps();
+            if p + d >= alpha_p + alpha_d + 0.02 {
+                (alpha_p, alpha_d) = (p, d);
+            } else {
+                k.dx.copy_from_slice(&k.ax);
+                k.dz.copy_from_slice(&k.az);
+                k.ds.copy_from_slice(&k.as_);
+                k.dy.copy_from_slice(&k.ay);
+                break;
+            }
+        }
+        let eta = 0.995f64.max(1.0 - mu).min(0.9999);
+        let alpha_p = (eta * alpha_p).min(1.0);
+        let alpha_d = (eta * alpha_d).min(1.0);
+        for e in 0..nv {
+            k.x[e] += alpha_p * k.dx[e];
+            k.z[e] += alpha_d * k.dz[e];
+        }
+        for r in 0..m {
+            k.s[r] += alpha_p * k.ds[r];
+            k.y[r] += alpha_d * k.dy[r];
+        }
+    }
+    Err(Error::Lp(format!(
+        "interior point: no convergence in {} iterations",
+        options.max_iterations
+    )))
+}
+
+/// A primal and dual feasible interior start: x = 1 covers every scaled row (b ≤ 1 < 3) with
+/// slack; y_γ = min over its edges of w_e / (2 · rows through e), so Aᵀy ≤ w/2 and z ≥ w/2.
+fn start(lp: &Scaled, k: &mut Work) {
+    let nv = lp.w.len();
+    let mut degree = vec![0.0f64; nv];
+    for r in &lp.rows {
+        for &e in r {
+            degree[e as usize] += 1.0;
+        }
+    }
+    k.x.fill(1.0);
+    lp.mul(&k.x, &mut k.row_tmp);
+    for (r, row) in lp.rows.iter().enumerate() {
+        k.s[r] = k.row_tmp[r] - lp.b[r];
+        k.y[r] = row
+            .iter()
+            .map(|&e| lp.w[e as usize] / (2.0 * degree[e as usize]))
+            .fold(f64::INFINITY, f64::min);
+    }
+    lp.mul_t(&k.y, &mut k.var_tmp);
+    for e in 0..nv {
+        k.z[e] = lp.w[e] - k.var_tmp[e];
+    }
+}
+
+/// Solves the Newton system for the right-hand sides `k.rp`, `k.rd`, `k.rxz`, `k.rsy` with the
+/// current factor; writes the direction to (ax, as_, ay, az), or to (dx, ds, dy, dz) when
+/// `combined`.
+///
+/// Eliminating dz = X⁻¹(r_xz − Z dx) and dy = D(r_p − A dx) + S⁻¹ r_sy leaves
+/// M dx = Aᵀ(D r_p + S⁻¹ r_sy) + X⁻¹ r_xz − r_d. The other blocks are recovered so that the
+/// primal (ds = A dx − r_p), row-complementarity and dual (dz = r_d − Aᵀdy) equations hold
+/// exactly whatever the error of dx; that error, a residual ρ of the normal equations, then
+/// shows only in X dz + Z dx = r_xz − Xρ, which is why [`Normal::solve`] measures ρ weighted by
+/// x and only to a fraction of μ: an inexact direction costs centrality, never feasibility.
+fn direction(
+    lp: &Scaled,
+    k: &mut Work,
+    normal: &mut Normal,
+    mu: f64,
+    combined: bool,
+) -> Result<()> {
+    let m = lp.rows.len();
+    let nv = lp.w.len();
+    for r in 0..m {
+        k.row_tmp[r] = k.d[r] * k.rp[r] + k.rsy[r] / k.s[r];
+    }
+    lp.mul_t(&k.row_tmp, &mut k.rhs);
+    for e in 0..nv {
+        k.rhs[e] += k.rxz[e] / k.x[e] - k.rd[e];
+    }
+    let (dx, ds, dy, dz) = if combined {
+        (&mut k.dx, &mut k.ds, &mut k.dy, &mut k.dz)
+    } else {
+        (&mut k.ax, &mut k.as_, &mut k.ay, &mut k.az)
+    };
+    normal.solve(lp, &k.d, &k.diag, &k.rhs, &k.x, RESIDUAL_OVER_MU * mu, dx)?;
+    lp.mul(dx, &mut k.row_tmp);
+    for r in 0..m {
+        ds[r] = k.row_tmp[r] - k.rp[r];
+        dy[r] = (k.rsy[r] - k.y[r] * ds[r]) / k.s[r];
+    }
+    lp.mul_t(dy, &mut k.var_tmp);
+    for e in 0..nv {
+        dz[e] = k.rd[e] - k.var_tmp[e];
+    }
+    let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
+    if finite(dx) && finite(ds) && finite(dy) && finite(dz) {
+        Ok(())
+    } else {
+        Err(Error::Lp(
+            "interior point: the Newton direction broke down".into(),
+        ))
+    }
+}
