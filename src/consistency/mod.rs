@@ -36,7 +36,7 @@ pub struct ImproveOptions {
     pub path_tolerance: f64,
     /// How the LP of Problem 2 is solved.
     ///
-    /// Default value: [`LpOptions::default`] (Clarabel, all rows at once).
+    /// Default value: [`LpOptions::default`] (native interior point, all rows at once).
     pub lp: LpOptions,
     /// Subtract the collection's discretisation noise from every C_γ before the LP, as the
     /// paper's inequality (3) does with its (n − 1)ε term: the noise is the `q`-quantile of the
@@ -227,7 +227,8 @@ impl Observer for Silent {}
 ///
 /// # Complexity
 /// Per iteration: n³/6 triangles × 6 cycles × N points, one LP, n Dijkstra runs O(n²) each, and
-/// n² compositions along paths.
+/// n² compositions along paths; with [`ImproveOptions::consensus`], 4 (n − 2) N lookups more per
+/// rerouted map.
 pub fn improve(
     maps: &MapCollection,
     metrics: &[Metric],
