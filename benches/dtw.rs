@@ -1,6 +1,8 @@
-//! Cyclic DTW with its path at growing sizes, fast (divide and conquer) against every shift.
+//! Cyclic DTW with its path at growing sizes, fast (divide and conquer) against every shift,
+//! plain and with the pipeline's default step penalty.
 
 use contourmaps::dtw::{align_cyclic_brute_force, CyclicDtw};
+use contourmaps::pipeline::DEFAULT_STEP_PENALTY;
 use contourmaps::{curvature, io, resample};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::path::Path;
@@ -25,6 +27,12 @@ fn bench_dtw(c: &mut Criterion) {
             BenchmarkId::new("divide_and_conquer", points),
             &points,
             |bench, _| bench.iter(|| dtw.align(&a, &b)),
+        );
+        let mut penalized = CyclicDtw::new().with_step_penalty(DEFAULT_STEP_PENALTY);
+        group.bench_with_input(
+            BenchmarkId::new("divide_and_conquer_penalized", points),
+            &points,
+            |bench, _| bench.iter(|| penalized.align(&a, &b)),
         );
         if points <= 256 {
             group.bench_with_input(
