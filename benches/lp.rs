@@ -16,29 +16,9 @@ const POINTS: usize = 128;
 /// The first `n` MPEG-7 outlines, round-robin over the classes.
 fn mpeg7_files(n: usize) -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
-    let mut classes: Vec<PathBuf> = std::fs::read_dir(&root)
-        .expect("../shared/data/mpeg7 exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    classes.sort();
-    let per_class: Vec<Vec<PathBuf>> = classes
-        .iter()
-        .map(|c| {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(c)
-                .unwrap()
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-                .collect();
-            files.sort();
-            files
-        })
-        .collect();
-    let longest = per_class.iter().map(Vec::len).max().unwrap_or(0);
-    (0..longest)
-        .flat_map(|k| per_class.iter().filter_map(move |f| f.get(k).cloned()))
-        .take(n)
-        .collect()
+    let mut files = contourmaps::io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
+    files.truncate(n);
+    files
 }
 
 /// DTW maps of `n` outlines and one metric per shape.

@@ -13,37 +13,8 @@ use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::consistency::ImproveOptions;
 use contourmaps::io::{read_polyline, Collection, InputShape};
 use contourmaps::pipeline::{run, NoProgress, RunOptions};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
-
-fn mpeg7_files(root: &Path) -> Vec<PathBuf> {
-    let mut classes: Vec<PathBuf> = std::fs::read_dir(root)
-        .expect("../shared/data/mpeg7 exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    classes.sort();
-    let per_class: Vec<Vec<PathBuf>> = classes
-        .iter()
-        .map(|c| {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(c)
-                .unwrap()
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-                .collect();
-            files.sort();
-            files
-        })
-        .collect();
-    let longest = per_class.iter().map(Vec::len).max().unwrap_or(0);
-    (0..longest)
-        .flat_map(|k| {
-            per_class
-                .iter()
-                .filter_map(move |files| files.get(k).cloned())
-        })
-        .collect()
-}
 
 /// Peak resident memory of this process so far, in MiB (Linux; 0 elsewhere).
 fn peak_memory_mib() -> f64 {
@@ -81,7 +52,8 @@ fn main() {
         Some(other) => panic!("--lp-solver {other}: not in this build"),
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
-    let files = mpeg7_files(&root);
+    let files = contourmaps::io::interleaved_class_files(&root, "csv")
+        .unwrap_or_else(|e| panic!("{}", e.full_message()));
     println!(
         "| n | points | LP solver | read+prepare s | DTW s | optimize s | LP rows (first) | rounds | total s | peak MiB |"
     );

@@ -7,34 +7,14 @@ mod common;
 use contourmaps::consistency::cycles::{triangle_costs, TriangleCost};
 use contourmaps::consistency::lp::{solve_problem2, LpOptions, LpSolution, LpSolver};
 use contourmaps::{ContourMap, MapCollection, Metric};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The first `n` MPEG-7 outlines taken round-robin over the classes (as `examples/scale.rs`
 /// does), resampled to `points`, and the C_γ of their DTW maps.
 fn mpeg7_triangles(n: usize, points: usize) -> Vec<TriangleCost> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
-    let mut classes: Vec<PathBuf> = std::fs::read_dir(&root)
-        .expect("../shared/data/mpeg7 exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_dir())
-        .collect();
-    classes.sort();
-    let per_class: Vec<Vec<PathBuf>> = classes
-        .iter()
-        .map(|c| {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(c)
-                .unwrap()
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-                .collect();
-            files.sort();
-            files
-        })
-        .collect();
-    let files: Vec<PathBuf> = (0..20)
-        .flat_map(|k| per_class.iter().filter_map(move |f| f.get(k).cloned()))
-        .take(n)
-        .collect();
+    let mut files = contourmaps::io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
+    files.truncate(n);
     let signals: Vec<Vec<f64>> = files
         .iter()
         .map(|p| contourmaps::io::read_polyline(p).expect("mpeg7 outline"))

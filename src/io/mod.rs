@@ -181,6 +181,42 @@ pub fn validate_outline(contour: Contour, path: &Path) -> Result<Contour> {
     Ok(contour)
 }
 
+/// The files with extension `extension` in a folder of class folders (`root/CLASS/FILE`, the
+/// layout of MPEG-7 CE-Shape-1), interleaved class by class: the first file of every class,
+/// then the second of every class, and so on, classes and files in name order. Any prefix
+/// then mixes the classes, which is what scale tests and benchmarks want of a subset.
+///
+/// # Errors
+/// [`Error::Io`] when `root` or a class folder cannot be listed.
+pub fn interleaved_class_files(root: &Path, extension: &str) -> Result<Vec<PathBuf>> {
+    let list = |folder: &Path| -> Result<Vec<PathBuf>> {
+        let mut paths = std::fs::read_dir(folder)
+            .map_err(|e| Error::io(folder, e))?
+            .map(|entry| entry.map(|e| e.path()).map_err(|e| Error::io(folder, e)))
+            .collect::<Result<Vec<PathBuf>>>()?;
+        paths.sort();
+        Ok(paths)
+    };
+    let per_class: Vec<Vec<PathBuf>> = list(root)?
+        .into_iter()
+        .filter(|p| p.is_dir())
+        .map(|class| {
+            Ok(list(&class)?
+                .into_iter()
+                .filter(|p| p.extension().is_some_and(|x| x == extension))
+                .collect())
+        })
+        .collect::<Result<_>>()?;
+    let longest = per_class.iter().map(Vec::len).max().unwrap_or(0);
+    Ok((0..longest)
+        .flat_map(|k| {
+            per_class
+                .iter()
+                .filter_map(move |files| files.get(k).cloned())
+        })
+        .collect())
+}
+
 /// Reads every shape of a collection folder, with its annotations, sorted by name.
 ///
 /// # Errors
@@ -313,5 +349,28 @@ mod tests {
             e,
             "line.csv: outline has 2 distinct point(s), need at least 3"
         );
+    }
+
+    #[test]
+    fn class_files_interleave_the_classes() {
+        let root = tempfile::tempdir().unwrap();
+        for (class, files) in [
+            ("b", &["b1.csv", "b2.csv", "notes.txt"][..]),
+            ("a", &["a1.csv"][..]),
+        ] {
+            std::fs::create_dir(root.path().join(class)).unwrap();
+            for f in files {
+                std::fs::write(root.path().join(class).join(f), "0,0\n").unwrap();
+            }
+        }
+        std::fs::write(root.path().join("stray.csv"), "").unwrap();
+        let names: Vec<String> = interleaved_class_files(root.path(), "csv")
+            .unwrap()
+            .iter()
+            .map(|p| p.strip_prefix(root.path()).unwrap().display().to_string())
+            .collect();
+        assert_eq!(names, ["a/a1.csv", "b/b1.csv", "b/b2.csv"]);
+        let missing = interleaved_class_files(&root.path().join("none"), "csv").unwrap_err();
+        assert!(missing.to_string().contains("none"), "{missing}");
     }
 }
