@@ -97,6 +97,9 @@ struct OptimizeArgs {
     /// Stop when the mean 3-cycle cost falls below this.
     #[arg(long, default_value_t = 1e-3)]
     threshold: f64,
+    /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
+    #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
+    stall_tolerance: f64,
     /// LP backend for Problem 2.
     #[arg(long, value_enum, default_value_t = Solver::Native)]
     lp_solver: Solver,
@@ -269,6 +272,11 @@ impl OptimizeArgs {
                 "--lp-solver highs: this build lacks it; rebuild with `--features highs`"
             ),
         };
+        anyhow::ensure!(
+            (0.0..1.0).contains(&self.stall_tolerance),
+            "--stall-tolerance {}: expected a fraction in [0, 1)",
+            self.stall_tolerance
+        );
         if let Some(q) = self.noise_floor {
             anyhow::ensure!(
                 (0.0..1.0).contains(&q),
@@ -279,6 +287,7 @@ impl OptimizeArgs {
             .with_noise_floor(self.noise_floor)
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
+            .with_stall_tolerance(self.stall_tolerance)
             .with_lp(
                 LpOptions::default()
                     .with_solver(solver)

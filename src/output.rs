@@ -364,6 +364,7 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "reflections": result.options.reflections,
             "max_iterations": result.options.improve.max_iterations,
             "consistency_threshold": result.options.improve.consistency_threshold,
+            "stall_tolerance": result.options.improve.stall_tolerance,
             "noise_floor": result.options.improve.noise_floor,
             "lp_generation": result.options.improve.lp.generation,
         }),

@@ -173,3 +173,45 @@ fn every_lp_variant_reaches_the_full_lps_objective_on_real_maps() {
         }
     }
 }
+
+/// On real outlines with DTW maps, every round Algorithm 1 completes lowers the consistency by
+/// at least the stall tolerance, and it stops as `Stalled` at the first round that does not;
+/// with the tolerance off it runs on past that round.
+#[test]
+fn algorithm_one_stops_when_consistency_stalls() {
+    let classes = [
+        "apple", "bat", "bell", "bird", "camel", "cup", "deer", "dog", "fish", "fork", "hat",
+        "horse", "key", "octopus", "spoon", "teddy",
+    ];
+    let signals: Vec<Vec<f64>> = classes
+        .iter()
+        .map(|c| contourmaps::curvature(&contourmaps::resample(&common::mpeg7(c, 2), 48), 0.01))
+        .collect();
+    let maps = contourmaps::pairwise_dtw(&signals, &|| {}).maps;
+    let metrics = vec![Metric::Uniform { len: 48 }; classes.len()];
+    let tolerance = 0.3;
+    let options = ImproveOptions::default()
+        .with_stall_tolerance(tolerance)
+        .with_consistency_threshold(0.0);
+    let result = improve(&maps, &metrics, &options, &mut Silent).unwrap();
+    assert_eq!(result.stop, StopReason::Stalled);
+    let c: Vec<f64> = result.iterations.iter().map(|r| r.consistency).collect();
+    let last = c.len() - 1;
+    assert!(last >= 2, "{c:?}");
+    for k in 1..last {
+        assert!(c[k] <= (1.0 - tolerance) * c[k - 1], "{c:?}");
+    }
+    assert!(c[last] > (1.0 - tolerance) * c[last - 1], "{c:?}");
+    let unstalled = improve(
+        &maps,
+        &metrics,
+        &options.clone().with_stall_tolerance(0.0),
+        &mut Silent,
+    )
+    .unwrap();
+    assert_ne!(unstalled.stop, StopReason::Stalled);
+    assert!(
+        unstalled.iterations.len() > result.iterations.len(),
+        "{c:?}"
+    );
+}

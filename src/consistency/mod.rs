@@ -29,6 +29,13 @@ pub struct ImproveOptions {
     ///
     /// Default value: 1e-3 (a quarter of one point's spacing at 256 points).
     pub consistency_threshold: f64,
+    /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
+    /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
+    /// outlines, rounds 5 to 10 replaced 100–300 maps each and moved the consistency by 0.03%).
+    /// 0 runs until no map changes or the iteration cap.
+    ///
+    /// Default value: 1e-3.
+    pub stall_tolerance: f64,
     /// Path lengths within this (relative to the largest edge cost) count as equal, and then
     /// the path with fewer edges, the direct edge first, wins.
     ///
@@ -58,6 +65,7 @@ impl Default for ImproveOptions {
         ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
+            stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
             noise_floor: None,
@@ -76,6 +84,12 @@ impl ImproveOptions {
     /// Sets [`ImproveOptions::consistency_threshold`].
     pub fn with_consistency_threshold(mut self, value: f64) -> Self {
         self.consistency_threshold = value;
+        self
+    }
+
+    /// Sets [`ImproveOptions::stall_tolerance`].
+    pub fn with_stall_tolerance(mut self, value: f64) -> Self {
+        self.stall_tolerance = value;
         self
     }
 
@@ -107,6 +121,9 @@ pub enum StopReason {
     Consistent,
     /// [`ImproveOptions::max_iterations`] rounds ran.
     IterationCap,
+    /// The last round lowered the consistency by less than
+    /// [`ImproveOptions::stall_tolerance`] of it.
+    Stalled,
     /// A baseline method that reroutes once ([`Method`]).
     SinglePass,
 }
@@ -118,6 +135,7 @@ impl StopReason {
             StopReason::Converged => "converged",
             StopReason::Consistent => "consistency below threshold",
             StopReason::IterationCap => "iteration cap",
+            StopReason::Stalled => "consistency stalled",
             StopReason::SinglePass => "single pass",
         }
     }
@@ -267,10 +285,15 @@ pub fn improve(
                 changed -= 1;
             }
         }
+        let stalled = iterations.last().is_some_and(|previous: &Iteration| {
+            consistency > (1.0 - options.stall_tolerance) * previous.consistency
+        });
         let stop = if changed == 0 {
             Some(StopReason::Converged)
         } else if consistency < options.consistency_threshold {
             Some(StopReason::Consistent)
+        } else if stalled {
+            Some(StopReason::Stalled)
         } else if k == options.max_iterations {
             Some(StopReason::IterationCap)
         } else {
