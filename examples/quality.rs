@@ -131,6 +131,9 @@ impl Row {
 /// Where the paper's configuration goes wrong on one collection.
 struct Analysis {
     wrong_maps: f64,
+    /// AUC of each DTW map's disagreement with its two-step routes (`confidence.csv`) for
+    /// telling wrong maps from right ones.
+    confidence_auc: f64,
     triangles: [(usize, f64); 4],
     blame_auc: f64,
     reroutes: (usize, usize, usize),
@@ -148,6 +151,17 @@ fn analyse(result: &RunResult, landmarks: bool) -> Analysis {
         .flat_map(|i| (0..n).map(move |j| (i, j)))
         .filter(|&(i, j)| i != j && wrong_map(0, i, j))
         .count();
+    let (mut flagged_wrong, mut flagged_right) = (Vec::new(), Vec::new());
+    for i in 0..n {
+        for j in (0..n).filter(|&j| j != i) {
+            let d = result.disagreement_initial[i * n + j];
+            if wrong_map(0, i, j) {
+                flagged_wrong.push(d);
+            } else {
+                flagged_right.push(d);
+            }
+        }
+    }
     let first = &result.improvement.iterations[0];
     let mut by_wrong: [Vec<f64>; 4] = Default::default();
     for t in &first.triangles {
@@ -190,6 +204,7 @@ fn analyse(result: &RunResult, landmarks: bool) -> Analysis {
     }
     Analysis {
         wrong_maps: wrong as f64 / maps as f64,
+        confidence_auc: auc(&flagged_wrong, &flagged_right),
         triangles: std::array::from_fn(|k| (by_wrong[k].len(), median(&by_wrong[k]))),
         blame_auc: auc(&blame_wrong, &blame_right),
         reroutes,
@@ -227,12 +242,13 @@ fn main() {
     let mut analysis_csv = String::from(
         "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
          median_cost_1_wrong,triangles_2_wrong,median_cost_2_wrong,triangles_3_wrong,\
-         median_cost_3_wrong,blame_auc,reroutes_better,reroutes_same,reroutes_worse\n",
+         median_cost_3_wrong,blame_auc,confidence_auc,reroutes_better,reroutes_same,\
+         reroutes_worse\n",
     );
     let mut pooled: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); configs.len()];
     let mut per_config: Vec<Vec<Row>> = (0..configs.len()).map(|_| Vec::new()).collect();
-    println!("| collection | wrong DTW maps | C_γ median, triangles with 0 / 1 / 2 / 3 wrong edges | LP blame AUC | first reroutes better / same / worse |");
-    println!("|---|---|---|---|---|");
+    println!("| collection | wrong DTW maps | C_γ median, triangles with 0 / 1 / 2 / 3 wrong edges | LP blame AUC | disagreement AUC | first reroutes better / same / worse |");
+    println!("|---|---|---|---|---|---|");
     for folder in &folders {
         // The folder and its parent: warped sets of one class at two strengths share a name.
         let name = folder
@@ -259,24 +275,25 @@ fn main() {
             if c == 0 {
                 let a = analyse(&result, landmarks);
                 let t = a.triangles;
-                let cost = |v: f64| {
+                let shown = |v: f64, digits: usize| {
                     if v.is_nan() {
                         "–".to_string()
                     } else {
-                        format!("{v:.4}")
+                        format!("{v:.digits$}")
                     }
                 };
                 println!(
-                    "| {name} | {:.0}% | {} / {} / {} / {} ({} / {} / {} / {}) | {} | {} / {} / {} |",
+                    "| {name} | {:.0}% | {} / {} / {} / {} ({} / {} / {} / {}) | {} | {} | {} / {} / {} |",
                     100.0 * a.wrong_maps,
-                    cost(t[0].1), cost(t[1].1), cost(t[2].1), cost(t[3].1),
+                    shown(t[0].1, 4), shown(t[1].1, 4), shown(t[2].1, 4), shown(t[3].1, 4),
                     t[0].0, t[1].0, t[2].0, t[3].0,
-                    if a.blame_auc.is_nan() { "–".to_string() } else { format!("{:.2}", a.blame_auc) },
+                    shown(a.blame_auc, 2),
+                    shown(a.confidence_auc, 2),
                     a.reroutes.0, a.reroutes.1, a.reroutes.2
                 );
                 let _ = writeln!(
                     analysis_csv,
-                    "{name},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{name},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     a.wrong_maps,
                     t[0].0,
                     t[0].1,
@@ -287,6 +304,7 @@ fn main() {
                     t[3].0,
                     t[3].1,
                     a.blame_auc,
+                    a.confidence_auc,
                     a.reroutes.0,
                     a.reroutes.1,
                     a.reroutes.2

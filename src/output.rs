@@ -320,6 +320,27 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
         "usage.csv",
         &csv_bytes(&["source", "target", "uses"], rows)?,
     )?;
+    let rows = improvement.maps.pairs().map(|(i, j)| {
+        let k = i * n + j;
+        vec![
+            names[i].clone(),
+            names[j].clone(),
+            result.disagreement_initial[k].to_string(),
+            result.disagreement_final[k].to_string(),
+        ]
+    });
+    staging.write(
+        "confidence.csv",
+        &csv_bytes(
+            &[
+                "source",
+                "target",
+                "disagreement_initial",
+                "disagreement_final",
+            ],
+            rows,
+        )?,
+    )?;
     // Seriated by the original maps' distortion (see `crate::structure` for why not by usage).
     let points: Vec<&[nalgebra::Point2<f64>]> = result
         .shapes

@@ -118,6 +118,19 @@ fn run_writes_every_file_of_the_contract() {
         "iteration,lp_objective,lp_constraints,consistency,maps_changed,label_error_mean,landmark_error_mean"
     );
     assert_eq!(header(&out.join("usage.csv")), "source,target,uses");
+    let confidence = fs::read_to_string(out.join("confidence.csv")).unwrap();
+    assert_eq!(
+        confidence.lines().next().unwrap(),
+        "source,target,disagreement_initial,disagreement_final"
+    );
+    assert_eq!(confidence.lines().count(), 30 + 1);
+    for row in confidence.lines().skip(1) {
+        for value in row.split(',').skip(2) {
+            let d: f64 = value.parse().unwrap();
+            // A median distance on a closed curve, as a fraction of its perimeter.
+            assert!((0.0..=0.5).contains(&d), "{row}");
+        }
+    }
     let npy = fs::read(out.join("maps/final.npy")).unwrap();
     assert_eq!(&npy[..6], b"\x93NUMPY");
     let header_len = u16::from_le_bytes([npy[8], npy[9]]) as usize;
@@ -134,7 +147,12 @@ fn run_writes_every_file_of_the_contract() {
     assert_eq!(summary["points"], 48);
     assert!(summary["label_error"]["initial"]["mean"].is_number());
     assert!(summary["timings"]["dtw"].is_number());
-    let reasons = ["converged", "consistency below threshold", "iteration cap"];
+    let reasons = [
+        "converged",
+        "consistency below threshold",
+        "consistency stalled",
+        "iteration cap",
+    ];
     assert!(reasons.contains(&summary["stop_reason"].as_str().unwrap()));
     // No staging debris beside the output.
     let names: Vec<_> = fs::read_dir(tmp.path())
@@ -277,6 +295,7 @@ fn stages_as_commands_reproduce_run() {
             "iterations.csv",
             "usage.csv",
             "order.csv",
+            "confidence.csv",
         ] {
             assert_eq!(
                 fs::read(Path::new(&out).join(file)).unwrap(),

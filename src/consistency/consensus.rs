@@ -50,6 +50,32 @@ pub fn disagreement(
     }
 }
 
+/// [`disagreement`] of every map of `maps` with the collection's own two-step routes,
+/// `[i * n + j]` (0 on the diagonal and where a pair has no map). A map that most routes
+/// contradict is likely wrong, so this is a confidence per map that needs no ground truth.
+///
+/// # Complexity
+/// 2 (n − 2) N map lookups per map, in parallel; the result does not depend on the thread
+/// count.
+pub fn disagreements(maps: &MapCollection, metrics: &[Metric]) -> Vec<f64> {
+    let n = maps.shape_count();
+    let has_routes = |i: usize, j: usize| {
+        (0..n)
+            .filter(|&k| k != i && k != j)
+            .all(|k| maps.get(i, k).is_some() && maps.get(k, j).is_some())
+    };
+    (0..n * n)
+        .into_par_iter()
+        .map(|k| {
+            let (i, j) = (k / n, k % n);
+            match maps.get(i, j) {
+                Some(map) if i != j && has_routes(i, j) => disagreement(maps, metrics, (i, j), map),
+                _ => 0.0,
+            }
+        })
+        .collect()
+}
+
 /// The pairs of `next` whose map differs from `current`'s and agrees worse (or no better) with
 /// `current`'s two-step routes than the map it replaces: the reroutes to undo.
 ///
@@ -106,6 +132,20 @@ mod tests {
             disagreement(&maps, &metrics, (0, 1), &ContourMap::identity(8)),
             0.0
         );
+    }
+
+    #[test]
+    fn every_map_gets_its_disagreement() {
+        let maps = identities_but_one(8, 2);
+        let metrics = vec![Metric::Uniform { len: 8 }; 4];
+        let d = disagreements(&maps, &metrics);
+        assert_eq!(d.len(), 16);
+        // m_01 is 2/8 off both routes; every other map agrees with the median of its routes
+        // (m_02 has routes 0 → 1 → 2, off, and 0 → 3 → 2, exact: median 1/8).
+        assert_eq!(d[1], 0.25);
+        assert_eq!(d[2], 0.125);
+        assert_eq!(d[4], 0.0);
+        assert_eq!(d[0], 0.0);
     }
 
     #[test]
