@@ -15,9 +15,9 @@ pub const MIN_POINTS: usize = 8;
 /// Most points per shape a run accepts: DTW tables grow with the square of it.
 pub const MAX_POINTS: usize = 8192;
 
-/// The default DTW step penalty: chosen on warped MPEG-7 collections and confirmed on 24
+/// The default DTW step penalty: chosen on 24 warped MPEG-7 collections and confirmed on 48
 /// held-out ones (docs/quality.md), where it cut the final maps' mean landmark error from
-/// 0.045 (plain DTW, the paper) to 0.027 at 256 points.
+/// 0.056 (plain DTW, the paper) to 0.040 at 256 points.
 pub const DEFAULT_STEP_PENALTY: f64 = 2.0;
 
 /// Settings of a whole run.
