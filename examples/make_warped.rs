@@ -34,22 +34,9 @@ const BUMPS: usize = 4;
 /// Bump widths, as fractions of the outline's diagonal.
 const WIDTHS: (f64, f64) = (0.15, 0.4);
 
-/// splitmix64: a small deterministic stream, so the collections are reproducible.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+#[path = "common/splitmix.rs"]
+mod splitmix;
+use splitmix::Rng;
 
 fn read_mpeg7(path: &Path) -> Vec<Point2<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -183,7 +170,7 @@ fn write_class(
             continue;
         }
         written += 1;
-        let start = (rng.next() * VERTICES as f64) as usize % VERTICES;
+        let start = (rng.unit() * VERTICES as f64) as usize % VERTICES;
         let name = format!("{class}_{written:02}");
         let mut outline = String::from("x,y\n");
         for k in 0..VERTICES {

@@ -14,6 +14,7 @@
 //! A map counts as wrong when its landmark error is 0.05 or more (its label error 0.1 or more
 //! without landmarks), an edge {i, j} as wrong when either of its maps is.
 
+use contourmaps::consistency::consensus::disagreements;
 use contourmaps::consistency::{ImproveOptions, Method};
 use contourmaps::eval::Accuracy;
 use contourmaps::features::Features;
@@ -151,10 +152,11 @@ fn analyse(result: &RunResult, landmarks: bool) -> Analysis {
         .flat_map(|i| (0..n).map(move |j| (i, j)))
         .filter(|&(i, j)| i != j && wrong_map(0, i, j))
         .count();
+    let confidence = disagreements(&result.initial, &result.metrics);
     let (mut flagged_wrong, mut flagged_right) = (Vec::new(), Vec::new());
     for i in 0..n {
         for j in (0..n).filter(|&j| j != i) {
-            let d = result.disagreement_initial[i * n + j];
+            let d = confidence[i * n + j];
             if wrong_map(0, i, j) {
                 flagged_wrong.push(d);
             } else {

@@ -1,6 +1,7 @@
 //! Writing a run's results as the contract's files, atomically: everything goes to a
 //! temporary sibling folder that is renamed into place only once complete.
 
+use crate::consistency::consensus::disagreements;
 use crate::eval::{Accuracy, Stats};
 use crate::interop::{maps_csv, maps_npy};
 use crate::pipeline::{PreparedShape, RunResult};
@@ -320,13 +321,17 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
         "usage.csv",
         &csv_bytes(&["source", "target", "uses"], rows)?,
     )?;
+    // A confidence per map that needs no truth: each map's disagreement with its two-step
+    // routes (`crate::consistency::consensus`), derived here rather than kept in the result.
+    let agree_initial = disagreements(&result.initial, &result.metrics);
+    let agree_final = disagreements(&improvement.maps, &result.metrics);
     let rows = improvement.maps.pairs().map(|(i, j)| {
         let k = i * n + j;
         vec![
             names[i].clone(),
             names[j].clone(),
-            result.disagreement_initial[k].to_string(),
-            result.disagreement_final[k].to_string(),
+            agree_initial[k].to_string(),
+            agree_final[k].to_string(),
         ]
     });
     staging.write(

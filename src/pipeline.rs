@@ -1,7 +1,6 @@
 //! The whole method on a collection: prepare shapes, pairwise DTW, Algorithm 1, evaluation.
 
 use crate::collection::pairwise_dtw_with;
-use crate::consistency::consensus::disagreements;
 use crate::consistency::{improve_with, ImproveOptions, Improvement, Method, Observer};
 use crate::curvature::DEFAULT_SMOOTHING;
 use crate::eval::{evaluate, Accuracy, Truth};
@@ -177,7 +176,7 @@ pub struct Timings {
     pub dtw: f64,
     /// Algorithm 1.
     pub optimize: f64,
-    /// Accuracy evaluation and the per-map confidence (disagreement with two-step routes).
+    /// Accuracy evaluation.
     pub evaluate: f64,
 }
 
@@ -198,12 +197,6 @@ pub struct RunResult {
     pub improvement: Improvement,
     /// Accuracy of every map of every iterate, `accuracy[k][i * n + j]` for Mᵏ.
     pub accuracy: Vec<Vec<Accuracy>>,
-    /// A confidence per map that needs no truth: how far each input map lies from the median
-    /// of its two-step routes through the other shapes
-    /// ([`crate::consistency::consensus::disagreements`]), `[i * n + j]`.
-    pub disagreement_initial: Vec<f64>,
-    /// The same for the final maps.
-    pub disagreement_final: Vec<f64>,
     /// Seconds per stage.
     pub timings: Timings,
     /// The options the run used.
@@ -357,14 +350,10 @@ pub fn improve_maps(
         &mut evaluator,
     )?;
     progress.finish();
-    let optimize = start.elapsed().as_secs_f64() - evaluator.seconds;
-    let confidence = Instant::now();
-    let disagreement_initial = disagreements(&initial, &metrics);
-    let disagreement_final = disagreements(&improvement.maps, &metrics);
     let accuracy = evaluator.accuracy;
     let timings = Timings {
-        evaluate: evaluator.seconds + confidence.elapsed().as_secs_f64(),
-        optimize,
+        evaluate: evaluator.seconds,
+        optimize: start.elapsed().as_secs_f64() - evaluator.seconds,
         ..Timings::default()
     };
     Ok(RunResult {
@@ -375,8 +364,6 @@ pub fn improve_maps(
         alignment_costs,
         improvement,
         accuracy,
-        disagreement_initial,
-        disagreement_final,
         timings,
         options: options.clone(),
     })

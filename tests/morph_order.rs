@@ -22,28 +22,9 @@ const MORPH_POINTS: usize = 160;
 /// back at 128).
 const PIPELINE_POINTS: usize = 128;
 
-/// splitmix64: a tiny deterministic random stream.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn shuffle<T>(&mut self, items: &mut [T]) {
-        for k in (1..items.len()).rev() {
-            items.swap(k, self.below(k + 1));
-        }
-    }
-}
+#[path = "../examples/common/splitmix.rs"]
+mod splitmix;
+use splitmix::Rng;
 
 /// An MPEG-7 outline resampled to [`MORPH_POINTS`] points by arc length, centred on its mean
 /// point, scaled to a root-mean-square radius of 100 and started at its leftmost point.

@@ -10,14 +10,12 @@
 
 use super::axes::{LABEL_SIZE, TITLE_SIZE};
 use super::canvas::Image;
+use super::matrix::MAX_NAMED;
 use super::palette::{Color, DARK_GREY, WHITE};
 use super::surface::{HAlign, Pen, Rect, Surface, TextStyle, VAlign};
 use super::svg::SvgDocument;
 use super::text;
 use nalgebra::Point2;
-
-/// Shapes up to this many are labelled with their names; more get their index.
-pub const MAX_NAMED: usize = 40;
 
 /// The colour of the least-used edge drawn.
 pub const EDGE_LIGHT: Color = Color::hex(0xB7CFE6);
