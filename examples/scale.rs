@@ -3,11 +3,14 @@
 //!
 //! ```text
 //! cargo run --release --example scale -- [--points 256] [--sizes 20,50,100] [--max-iter 10]
+//!     [--neighbors 20] [--dense-up-to 100]
 //! cargo run --release --features highs --example scale -- --lp-solver highs --sizes 100
 //! ```
 //!
 //! Shapes are taken round-robin over the classes (first shape of every class, then the
-//! second, …), so every subset mixes classes as a real collection would.
+//! second, …), so every subset mixes classes as a real collection would. Sizes above
+//! `--dense-up-to` match each shape with its `--neighbors` nearest only (a sparse map graph);
+//! the others match every pair.
 
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::consistency::ImproveOptions;
@@ -51,13 +54,16 @@ fn main() {
         Some("highs") => LpSolver::Highs,
         Some(other) => panic!("--lp-solver {other}: not in this build"),
     };
+    let neighbors: usize = flag("--neighbors").map_or(20, |v| v.parse().expect("--neighbors K"));
+    let dense_up_to: usize =
+        flag("--dense-up-to").map_or(100, |v| v.parse().expect("--dense-up-to N"));
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
     let files = contourmaps::io::interleaved_class_files(&root, "csv")
         .unwrap_or_else(|e| panic!("{}", e.full_message()));
     println!(
-        "| n | points | LP solver | read+prepare s | DTW s | optimize s | LP rows (first) | rounds | total s | peak MiB |"
+        "| n | points | graph | maps | LP solver | read+prepare s | DTW s | optimize s | LP rows (first) | LP variables | rounds | stop | total s | peak MiB |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for n in sizes {
         let start = Instant::now();
         let shapes: Vec<InputShape> = files
@@ -77,21 +83,36 @@ fn main() {
             skipped: Vec::new(),
         };
         let read = start.elapsed().as_secs_f64();
-        let options = RunOptions::default().with_points(points).with_improve(
-            ImproveOptions::default()
-                .with_max_iterations(max_iter)
-                .with_lp(LpOptions::default().with_solver(solver)),
-        );
+        let sparse = (n > dense_up_to).then_some(neighbors);
+        let options = RunOptions::default()
+            .with_points(points)
+            .with_neighbors(sparse)
+            .with_improve(
+                ImproveOptions::default()
+                    .with_max_iterations(max_iter)
+                    .with_lp(LpOptions::default().with_solver(solver)),
+            );
         let result = run(&collection, &options, &NoProgress).expect("pipeline runs");
         let t = result.timings;
+        for (k, it) in result.improvement.iterations.iter().enumerate() {
+            eprintln!(
+                "n = {n}, M{k}: consistency {:.5}, LP objective {:.4}, {} maps changed",
+                it.consistency, it.lp.objective, it.maps_changed
+            );
+        }
+        let first = &result.improvement.iterations[0].lp;
         println!(
-            "| {n} | {points} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {:.2} | {:.0} |",
+            "| {n} | {points} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.2} | {:.0} |",
+            sparse.map_or("complete".to_string(), |k| format!("{k} neighbours")),
+            result.initial.pairs().count() / 2,
             solver.name(),
             read + t.prepare,
             t.dtw,
             t.optimize,
-            result.improvement.iterations[0].lp.constraints,
+            first.constraints,
+            first.variables,
             result.improvement.iterations.len() - 1,
+            result.improvement.stop.as_str(),
             start.elapsed().as_secs_f64(),
             peak_memory_mib()
         );

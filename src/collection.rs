@@ -112,7 +112,8 @@ impl MapCollection {
 pub struct PairwiseMaps {
     /// m_ij for every ordered pair.
     pub maps: MapCollection,
-    /// `costs[i * n + j]`: the alignment cost of the pair (symmetric, 0 on the diagonal).
+    /// `costs[i * n + j]`: the alignment cost of the pair (symmetric, 0 on the diagonal,
+    /// `f64::INFINITY` for a pair that was not aligned).
     pub costs: Vec<f64>,
 }
 
@@ -146,6 +147,26 @@ pub fn pairwise_dtw_with<S: Sample>(
     let pairs: Vec<(usize, usize)> = (0..n)
         .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
         .collect();
+    pairwise_dtw_on(signals, &pairs, reflections, step_penalty, on_pair)
+}
+
+/// [`pairwise_dtw_with`] on the given unordered `pairs` (i < j) only: a sparse map graph
+/// ([`crate::neighbors::neighbor_graph`]). Pairs not listed get no map and an infinite cost.
+///
+/// # Panics
+/// When a pair is not of two distinct shapes.
+pub fn pairwise_dtw_on<S: Sample>(
+    signals: &[Vec<S>],
+    pairs: &[(usize, usize)],
+    reflections: bool,
+    step_penalty: f64,
+    on_pair: &(dyn Fn() + Sync),
+) -> PairwiseMaps {
+    let n = signals.len();
+    assert!(
+        pairs.iter().all(|&(i, j)| i < j && j < n),
+        "pairs (i, j) with i < j < n"
+    );
     let aligned: Vec<_> = pairs
         .par_iter()
         .map_init(
@@ -175,7 +196,9 @@ pub fn pairwise_dtw_with<S: Sample>(
         )
         .collect();
     let mut maps = MapCollection::new(signals.iter().map(Vec::len).collect());
-    let mut costs = vec![0.0; n * n];
+    let mut costs: Vec<f64> = (0..n * n)
+        .map(|k| if k / n == k % n { 0.0 } else { f64::INFINITY })
+        .collect();
     for (&(i, j), (cost, (forward, backward))) in pairs.iter().zip(aligned) {
         costs[i * n + j] = cost;
         costs[j * n + i] = cost;

@@ -36,6 +36,7 @@ pub mod interop;
 pub mod io;
 pub mod map;
 pub mod metric;
+pub mod neighbors;
 pub mod output;
 pub mod pipeline;
 pub mod render;

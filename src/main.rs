@@ -70,6 +70,11 @@ struct InputArgs {
     /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
     #[arg(long, default_value_t = pipeline::DEFAULT_STEP_PENALTY)]
     step_penalty: f64,
+    /// Match each shape only with its K nearest neighbours (by a Fourier descriptor of its
+    /// outline) and optimize that sparse map graph; every other pair gets the composition
+    /// along its shortest path. For collections of hundreds of shapes or more.
+    #[arg(long, value_name = "K")]
+    neighbors: Option<usize>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -304,6 +309,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_neighbors(self.neighbors)
     }
 
     /// Reads the collection, reporting skipped files on stderr.

@@ -141,6 +141,11 @@ struct Summary<'a> {
     stop_reason: &'a str,
     method: &'a str,
     lp_solver: &'a str,
+    /// Unordered pairs aligned by DTW: every pair, or the `--neighbors` graph's.
+    matched_pairs: usize,
+    /// Ordered pairs whose final map is in `maps/final.*`: every pair, except for a sparse
+    /// graph past the completion limit.
+    final_maps: usize,
     consistency: Before<f64>,
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
@@ -244,7 +249,7 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
     let improvement = &result.improvement;
     write_points(&result.shapes, staging)?;
     write_maps(&result.initial, &names, "initial", staging)?;
-    write_maps(&improvement.maps, &names, "final", staging)?;
+    write_maps(result.final_maps(), &names, "final", staging)?;
 
     let truth = result.has_truth();
     let first = &result.accuracy[0];
@@ -260,14 +265,21 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "landmark_error_final",
         ]);
     }
-    let pairs = improvement.maps.pairs().map(|(i, j)| {
+    // With a sparse map graph, pairs outside it have no DTW map and no LP variable: their
+    // cost cells are empty, and their path is the completion's.
+    let pairs = result.final_maps().pairs().map(|(i, j)| {
         let k = i * n + j;
+        let in_graph = result.initial.get(i, j).is_some();
         let path: Vec<&str> = paths[k].iter().map(|&v| names[v].as_str()).collect();
         let mut row = vec![
             names[i].clone(),
             names[j].clone(),
-            opt(result.alignment_costs.as_ref().map(|c| c[k])),
-            first_lp[k].to_string(),
+            opt(result
+                .alignment_costs
+                .as_ref()
+                .map(|c| c[k])
+                .filter(|_| in_graph)),
+            opt(Some(first_lp[k]).filter(|_| in_graph)),
             path.join(">"),
         ];
         if truth {
@@ -377,6 +389,8 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
         method: result.options.method.name(),
         lp_solver: result.options.improve.lp.solver.name(),
         lp_solves: improvement.iterations.len(),
+        matched_pairs: result.initial.pairs().count() / 2,
+        final_maps: result.final_maps().pairs().count(),
         consistency: Before {
             initial: improvement.iterations[0].consistency,
             last: improvement.iterations.last().expect("one row").consistency,
@@ -388,6 +402,7 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "features": result.options.features.name(),
             "step_penalty": result.options.step_penalty,
             "reflections": result.options.reflections,
+            "neighbors": result.options.neighbors,
             "max_iterations": result.options.improve.max_iterations,
             "consistency_threshold": result.options.improve.consistency_threshold,
             "stall_tolerance": result.options.improve.stall_tolerance,

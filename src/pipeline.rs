@@ -1,6 +1,6 @@
 //! The whole method on a collection: prepare shapes, pairwise DTW, Algorithm 1, evaluation.
 
-use crate::collection::pairwise_dtw_with;
+use crate::collection::pairwise_dtw_on;
 use crate::consistency::{improve_with, ImproveOptions, Improvement, Method, Observer};
 use crate::curvature::DEFAULT_SMOOTHING;
 use crate::eval::{evaluate, Accuracy, Truth};
@@ -53,7 +53,25 @@ pub struct RunOptions {
     ///
     /// Default value: [`DEFAULT_STEP_PENALTY`] (2).
     pub step_penalty: f64,
+    /// Match each shape only with its K nearest neighbours under a cheap descriptor
+    /// ([`crate::neighbors`]) and improve that sparse map graph; the other pairs get the
+    /// composition along their shortest paths. `None` (or K ≥ n − 1) matches every pair, as
+    /// the paper does.
+    ///
+    /// Default value: `None`.
+    pub neighbors: Option<usize>,
+    /// With a sparse map graph, the final maps of all n(n − 1) pairs are materialised (for
+    /// the outputs, the evaluation and the pictures) when they hold at most this many point
+    /// images; beyond, only the graph's maps are kept and any other pair is composed on
+    /// demand ([`Improvement::final_map`]).
+    ///
+    /// Default value: [`DEFAULT_COMPLETE_LIMIT`] (2²⁷ images, 512 MiB).
+    pub complete_limit: usize,
 }
+
+/// The default [`RunOptions::complete_limit`]: 2²⁷ point images (512 MiB), e.g. 700 shapes
+/// of 256 points.
+pub const DEFAULT_COMPLETE_LIMIT: usize = 1 << 27;
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -65,6 +83,8 @@ impl Default for RunOptions {
             reflections: false,
             features: Features::default(),
             step_penalty: DEFAULT_STEP_PENALTY,
+            neighbors: None,
+            complete_limit: DEFAULT_COMPLETE_LIMIT,
         }
     }
 }
@@ -100,6 +120,18 @@ impl RunOptions {
         self
     }
 
+    /// Sets [`RunOptions::neighbors`].
+    pub fn with_neighbors(mut self, value: Option<usize>) -> Self {
+        self.neighbors = value;
+        self
+    }
+
+    /// Sets [`RunOptions::complete_limit`].
+    pub fn with_complete_limit(mut self, value: usize) -> Self {
+        self.complete_limit = value;
+        self
+    }
+
     /// Sets [`RunOptions::method`].
     pub fn with_method(mut self, value: Method) -> Self {
         self.method = value;
@@ -116,8 +148,15 @@ impl RunOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for points outside [`MIN_POINTS`]..=[`MAX_POINTS`] or a
-    /// smoothing outside [0, 0.25], or a negative or infinite step penalty.
+    /// smoothing outside [0, 0.25], a negative or infinite step penalty, or fewer than 2
+    /// neighbours (a graph needs triangles for the LP to see anything).
     pub fn validate(&self) -> Result<()> {
+        if let Some(k) = self.neighbors.filter(|&k| k < 2) {
+            return Err(Error::InvalidOption {
+                name: "--neighbors",
+                reason: format!("{k} is below 2: every map needs triangles to be checked"),
+            });
+        }
         if !(MIN_POINTS..=MAX_POINTS).contains(&self.points) {
             return Err(Error::InvalidOption {
                 name: "--points",
@@ -195,6 +234,9 @@ pub struct RunResult {
     pub alignment_costs: Option<Vec<f64>>,
     /// Algorithm 1's result.
     pub improvement: Improvement,
+    /// For a sparse map graph, every pair's final map
+    /// ([`Improvement::complete_maps`]) when it fits [`RunOptions::complete_limit`].
+    pub completed: Option<MapCollection>,
     /// Accuracy of every map of every iterate, `accuracy[k][i * n + j]` for Mᵏ.
     pub accuracy: Vec<Vec<Accuracy>>,
     /// Seconds per stage.
@@ -204,6 +246,12 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// The final maps: every pair's, or only the sparse graph's when the complete set did
+    /// not fit [`RunOptions::complete_limit`] (then see [`Improvement::final_map`]).
+    pub fn final_maps(&self) -> &MapCollection {
+        self.completed.as_ref().unwrap_or(&self.improvement.maps)
+    }
+
     /// True when any shape has labels or landmarks.
     pub fn has_truth(&self) -> bool {
         self.shapes.iter().any(|s| s.truth.is_some())
@@ -286,15 +334,32 @@ pub fn run(
     Ok(result)
 }
 
-/// Cyclic DTW between every pair of prepared shapes, with [`RunOptions::reflections`] and
-/// [`RunOptions::step_penalty`].
+/// The pairs (i < j) a run aligns: every pair, or the [`RunOptions::neighbors`] graph.
+pub fn pairs_to_match(shapes: &[PreparedShape], options: &RunOptions) -> Vec<(usize, usize)> {
+    let n = shapes.len();
+    match options.neighbors {
+        Some(k) if k + 1 < n => {
+            let descriptors: Vec<Vec<f64>> = shapes
+                .iter()
+                .map(|s| crate::neighbors::descriptor(&s.shape))
+                .collect();
+            crate::neighbors::neighbor_graph(&descriptors, k)
+        }
+        _ => (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .collect(),
+    }
+}
+
+/// Cyclic DTW between the pairs of prepared shapes [`pairs_to_match`] picks, with
+/// [`RunOptions::reflections`] and [`RunOptions::step_penalty`].
 pub fn match_pairs(
     shapes: &[PreparedShape],
     options: &RunOptions,
     progress: &dyn Progress,
 ) -> PairwiseMaps {
-    let n = shapes.len() as u64;
-    progress.start("pairwise DTW", n * n.saturating_sub(1) / 2);
+    let pairs = pairs_to_match(shapes, options);
+    progress.start("pairwise DTW", pairs.len() as u64);
     let on_pair = || progress.advance(1);
     let (reflections, penalty) = (options.reflections, options.step_penalty);
     let scalar: Option<Vec<Vec<f64>>> = shapes
@@ -302,10 +367,10 @@ pub fn match_pairs(
         .map(|s| s.signal.as_curvature().map(<[f64]>::to_vec))
         .collect();
     let maps = match scalar {
-        Some(signals) => pairwise_dtw_with(&signals, reflections, penalty, &on_pair),
+        Some(signals) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
         None => {
             let signals: Vec<_> = shapes.iter().map(|s| s.signal.to_multi_scale()).collect();
-            pairwise_dtw_with(&signals, reflections, penalty, &on_pair)
+            pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair)
         }
     };
     progress.finish();
@@ -350,10 +415,24 @@ pub fn improve_maps(
         &mut evaluator,
     )?;
     progress.finish();
-    let accuracy = evaluator.accuracy;
+    let mut accuracy = evaluator.accuracy;
+    let mut evaluate_seconds = evaluator.seconds;
+    let images = initial.sizes().iter().sum::<usize>() * initial.shape_count().saturating_sub(1);
+    let completed = match &improvement.completion {
+        Some(_) if images <= options.complete_limit => {
+            let complete = improvement.complete_maps()?;
+            // The last row describes the final maps: now every pair's, not only the graph's.
+            let started = Instant::now();
+            let truth: Vec<Truth> = shapes.iter().map(|s| s.truth.clone()).collect();
+            *accuracy.last_mut().expect("M̂ was evaluated") = evaluate(&complete, &truth, &metrics);
+            evaluate_seconds += started.elapsed().as_secs_f64();
+            Some(complete)
+        }
+        _ => None,
+    };
     let timings = Timings {
-        evaluate: evaluator.seconds,
-        optimize: start.elapsed().as_secs_f64() - evaluator.seconds,
+        evaluate: evaluate_seconds,
+        optimize: start.elapsed().as_secs_f64() - evaluate_seconds,
         ..Timings::default()
     };
     Ok(RunResult {
@@ -363,6 +442,7 @@ pub fn improve_maps(
         initial,
         alignment_costs,
         improvement,
+        completed,
         accuracy,
         timings,
         options: options.clone(),

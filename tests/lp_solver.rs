@@ -118,6 +118,57 @@ fn dtw_instances_match_clarabel() {
     }
 }
 
+/// The DTW maps of the first `n` MPEG-7 outlines (round-robin over classes) on their
+/// `k`-nearest-neighbour graph, at `points` points, and the C_γ of that graph's triangles.
+fn mpeg7_graph_triangles(n: usize, k: usize, points: usize) -> Vec<TriangleCost> {
+    use contourmaps::io::{read_polyline, Collection, InputShape};
+    use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
+    let mut files = contourmaps::io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
+    files.truncate(n);
+    let shapes = files
+        .iter()
+        .map(|path| InputShape {
+            name: path.file_stem().unwrap().to_string_lossy().into_owned(),
+            path: path.clone(),
+            contour: read_polyline(path).expect("mpeg7 outline"),
+            labels: None,
+            landmarks: None,
+        })
+        .collect();
+    let collection = Collection {
+        folder: root,
+        shapes,
+        skipped: Vec::new(),
+    };
+    let options = RunOptions::default()
+        .with_points(points)
+        .with_neighbors(Some(k));
+    let (prepared, _) = prepare(&collection, &options);
+    let maps = match_pairs(&prepared, &options, &NoProgress).maps;
+    assert!(!maps.is_complete());
+    triangle_costs(&maps, &vec![Metric::Uniform { len: points }; n])
+}
+
+#[test]
+fn sparse_graph_instance_matches_clarabel() {
+    // 200 outlines, 10 neighbours each: over 1,000 edges, so the native solver factorises
+    // its normal equations sparsely (src/consistency/lp/ipm.rs tests that choice).
+    let n = 200;
+    let t = mpeg7_graph_triangles(n, 10, 64);
+    let reference = solve(n, &t, LpSolver::Clarabel, false);
+    let native = solve(n, &t, LpSolver::Native, false);
+    assert!(native.variables >= 1000, "{} variables", native.variables);
+    let rel = ((native.objective - reference.objective) / reference.objective).abs();
+    assert!(
+        rel < 1e-6,
+        "{} vs {} ({rel:e})",
+        native.objective,
+        reference.objective
+    );
+    assert_feasible(n, &t, &native);
+}
+
 /// n shapes of `points` points, identity maps except the bad edges {i, j}, shifted by s.
 fn shifted_collection(n: usize, points: usize, bad: &[(usize, usize, usize)]) -> Vec<TriangleCost> {
     let mut maps = MapCollection::new(vec![points; n]);

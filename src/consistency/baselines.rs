@@ -119,11 +119,12 @@ pub fn improve_with(
         maps_changed: 0,
     };
     let Some(weights) = weights else {
-        return Ok(Improvement {
-            maps: maps.clone(),
-            iterations: vec![first],
-            stop: StopReason::SinglePass,
-        });
+        return Ok(Improvement::new(
+            maps.clone(),
+            vec![first],
+            StopReason::SinglePass,
+            options.path_tolerance,
+        ));
     };
     let (paths, next, changed) = reroute(maps, &weights, options.path_tolerance)?;
     first.lp = edge_costs(weights);
@@ -138,11 +139,12 @@ pub fn improve_with(
         paths: Vec::new(),
         maps_changed: 0,
     };
-    Ok(Improvement {
-        maps: next,
-        iterations: vec![first, last],
-        stop: StopReason::SinglePass,
-    })
+    Ok(Improvement::new(
+        next,
+        vec![first, last],
+        StopReason::SinglePass,
+        options.path_tolerance,
+    ))
 }
 
 /// The mean of the costs of m_ij and m_ji, so the shortest paths see one weight per edge.

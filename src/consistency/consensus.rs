@@ -11,11 +11,9 @@
 use crate::{ContourMap, MapCollection, Metric};
 use rayon::prelude::*;
 
-/// The median, over the shapes k other than i and j, of the mean distance on shape j between
-/// `map`'s image of each point of shape i and that point sent through m_kj ∘ m_ik.
-///
-/// # Panics
-/// When a map i → k or k → j is missing.
+/// The median, over the shapes k other than i and j that have maps i → k and k → j (all of
+/// them in a complete collection), of the mean distance on shape j between `map`'s image of
+/// each point of shape i and that point sent through m_kj ∘ m_ik; 0 when there is no such k.
 pub fn disagreement(
     maps: &MapCollection,
     metrics: &[Metric],
@@ -27,11 +25,8 @@ pub fn disagreement(
     let points = maps.size(i) as u32;
     let mut distances: Vec<f64> = (0..n)
         .filter(|&k| k != i && k != j)
-        .map(|k| {
-            let (ik, kj) = (
-                maps.get(i, k).expect("map i → k"),
-                maps.get(k, j).expect("map k → j"),
-            );
+        .filter_map(|k| Some((maps.get(i, k)?, maps.get(k, j)?)))
+        .map(|(ik, kj)| {
             (0..points)
                 .map(|p| metric.distance(map.apply(p), kj.apply(ik.apply(p))))
                 .sum::<f64>()
@@ -59,17 +54,12 @@ pub fn disagreement(
 /// count.
 pub fn disagreements(maps: &MapCollection, metrics: &[Metric]) -> Vec<f64> {
     let n = maps.shape_count();
-    let has_routes = |i: usize, j: usize| {
-        (0..n)
-            .filter(|&k| k != i && k != j)
-            .all(|k| maps.get(i, k).is_some() && maps.get(k, j).is_some())
-    };
     (0..n * n)
         .into_par_iter()
         .map(|k| {
             let (i, j) = (k / n, k % n);
             match maps.get(i, j) {
-                Some(map) if i != j && has_routes(i, j) => disagreement(maps, metrics, (i, j), map),
+                Some(map) if i != j => disagreement(maps, metrics, (i, j), map),
                 _ => 0.0,
             }
         })

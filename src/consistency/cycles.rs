@@ -48,19 +48,36 @@ pub fn triangle_cost(maps: &MapCollection, metrics: &[Metric], [i, j, k]: [usize
     .fold(0.0, f64::max)
 }
 
-/// C_γ for every triangle whose six maps exist, in lexicographic order of (i, j, k), computed
-/// in parallel (the order and values do not depend on the thread count).
+/// The triangles {i, j, k}, i < j < k, whose six maps exist, in lexicographic order: from the
+/// adjacency lists of the map graph, so a sparse graph costs its own triangles, not n³/6.
+pub fn triangles(maps: &MapCollection) -> Vec<[usize; 3]> {
+    let n = maps.shape_count();
+    let has = |a: usize, b: usize| maps.get(a, b).is_some() && maps.get(b, a).is_some();
+    // later[i]: the shapes after i that i has both maps with, increasing.
+    let later: Vec<Vec<usize>> = (0..n)
+        .map(|i| (i + 1..n).filter(|&j| has(i, j)).collect())
+        .collect();
+    let mut out = Vec::new();
+    for (i, after_i) in later.iter().enumerate() {
+        for (a, &j) in after_i.iter().enumerate() {
+            out.extend(
+                after_i[a + 1..]
+                    .iter()
+                    .filter(|&&k| has(j, k))
+                    .map(|&k| [i, j, k]),
+            );
+        }
+    }
+    out
+}
+
+/// C_γ for every triangle whose six maps exist ([`triangles`]), in lexicographic order of
+/// (i, j, k), computed in parallel (the order and values do not depend on the thread count).
 ///
 /// # Complexity
 /// 6 · N gathers per triangle, n³/6 triangles for a complete collection.
 pub fn triangle_costs(maps: &MapCollection, metrics: &[Metric]) -> Vec<TriangleCost> {
-    let n = maps.shape_count();
-    let has = |a: usize, b: usize| maps.get(a, b).is_some() && maps.get(b, a).is_some();
-    let triangles: Vec<[usize; 3]> = (0..n)
-        .flat_map(|i| (i + 1..n).flat_map(move |j| (j + 1..n).map(move |k| [i, j, k])))
-        .filter(|&[i, j, k]| has(i, j) && has(j, k) && has(i, k))
-        .collect();
-    triangles
+    triangles(maps)
         .par_iter()
         .map(|&shapes| TriangleCost {
             shapes,

@@ -15,6 +15,7 @@ pub use baselines::{improve_with, Method};
 use crate::{ContourMap, Error, MapCollection, Metric, Result};
 use cycles::{mean_cost, triangle_costs, TriangleCost};
 use lp::{solve_problem2, LpOptions, LpSolution};
+pub use paths::PathTrees;
 use rayon::prelude::*;
 
 /// Settings of Algorithm 1.
@@ -160,25 +161,35 @@ pub struct Iteration {
 /// The result of [`improve`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Improvement {
-    /// The final collection M̂.
+    /// The final collection M̂, on the input's map graph (every pair for a complete input).
     pub maps: MapCollection,
     /// One row per collection M⁰ … M̂.
     pub iterations: Vec<Iteration>,
     /// Why the loop ended.
     pub stop: StopReason,
+    /// For an input without a map for every pair (a sparse map graph): every pair's path
+    /// through M̂ under the last row's edge costs, ties as in rerouting. A pair without a map
+    /// in M̂ gets the composition along its path ([`Improvement::final_map`]): the maps of
+    /// the whole collection, stored as n² predecessors and materialised on demand. `None`
+    /// for a complete input.
+    pub completion: Option<PathTrees>,
 }
 
 impl Improvement {
     /// For each ordered pair, the final map's path expanded into original maps: the shapes
-    /// from `i` to `j` whose original maps, composed, give m̂_ij (`paths[i * n + j]`).
+    /// from `i` to `j` whose original maps, composed, give m̂_ij ([`Improvement::final_map`]),
+    /// `paths[i * n + j]` (empty only for a pair no path reaches).
     pub fn expanded_paths(&self) -> Vec<Vec<usize>> {
         let n = self.maps.shape_count();
         let mut expanded: Vec<Vec<usize>> = (0..n * n)
             .map(|k| {
-                if k / n == k % n {
-                    vec![k / n]
+                let (i, j) = (k / n, k % n);
+                if i == j {
+                    vec![i]
+                } else if self.maps.get(i, j).is_some() {
+                    vec![i, j]
                 } else {
-                    vec![k / n, k % n]
+                    Vec::new()
                 }
             })
             .collect();
@@ -187,7 +198,10 @@ impl Improvement {
                 .paths
                 .iter()
                 .map(|path| {
-                    let mut full = vec![path[0]];
+                    let Some(&first) = path.first() else {
+                        return Vec::new();
+                    };
+                    let mut full = vec![first];
                     for edge in path.windows(2) {
                         full.extend_from_slice(&expanded[edge[0] * n + edge[1]][1..]);
                     }
@@ -195,7 +209,88 @@ impl Improvement {
                 })
                 .collect();
         }
+        if let Some(trees) = &self.completion {
+            let missing: Vec<usize> = (0..n * n)
+                .filter(|&k| k / n != k % n && expanded[k].is_empty())
+                .collect();
+            for k in missing {
+                let path = trees.path(k / n, k % n);
+                let Some(&first) = path.first() else { continue };
+                let mut full = vec![first];
+                for edge in path.windows(2) {
+                    full.extend_from_slice(&expanded[edge[0] * n + edge[1]][1..]);
+                }
+                expanded[k] = full;
+            }
+        }
         expanded
+    }
+
+    /// The final map from `i` to `j` (`i ≠ j`): M̂'s own, or, for a pair without one, the
+    /// composition of M̂'s maps along the pair's path in [`Improvement::completion`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidMaps`] when the pair has no map and no path (a disconnected graph).
+    pub fn final_map(&self, i: usize, j: usize) -> Result<ContourMap> {
+        match (self.maps.get(i, j), &self.completion) {
+            (Some(map), _) => Ok(map.clone()),
+            (None, Some(trees)) => trees.compose(&self.maps, i, j),
+            (None, None) => Err(Error::InvalidMaps(format!("no map from shape {i} to {j}"))),
+        }
+    }
+
+    /// Every ordered pair's final map ([`Improvement::final_map`]) in one collection: M̂
+    /// itself for a complete input, n(n − 1) maps in memory for a sparse one.
+    ///
+    /// # Errors
+    /// As [`Improvement::final_map`].
+    pub fn complete_maps(&self) -> Result<MapCollection> {
+        let Some(trees) = &self.completion else {
+            return Ok(self.maps.clone());
+        };
+        let n = self.maps.shape_count();
+        let missing: Vec<(usize, usize)> = (0..n * n)
+            .map(|k| (k / n, k % n))
+            .filter(|&(i, j)| i != j && self.maps.get(i, j).is_none())
+            .collect();
+        let composed: Vec<Result<ContourMap>> = missing
+            .par_iter()
+            .map(|&(i, j)| trees.compose(&self.maps, i, j))
+            .collect();
+        let mut complete = self.maps.clone();
+        for (&(i, j), map) in missing.iter().zip(composed) {
+            complete.insert(i, j, map?)?;
+        }
+        Ok(complete)
+    }
+
+    /// Builds the result of Algorithm 1 or a baseline, completing a sparse graph's maps
+    /// along shortest paths under the last row's edge costs (lengths within `tolerance` × the
+    /// largest cost tie).
+    fn new(
+        maps: MapCollection,
+        iterations: Vec<Iteration>,
+        stop: StopReason,
+        tolerance: f64,
+    ) -> Improvement {
+        let completion = (!maps.is_complete()).then(|| {
+            let costs = &iterations
+                .last()
+                .expect("an improvement has at least one iteration")
+                .lp
+                .costs;
+            PathTrees::new(
+                maps.shape_count(),
+                &graph_costs(&maps, costs),
+                tolerance * largest_finite(costs),
+            )
+        });
+        Improvement {
+            maps,
+            iterations,
+            stop,
+            completion,
+        }
     }
 
     /// `uses[i * n + j]`: how many final maps (of ordered pairs of distinct shapes) use the
@@ -236,11 +331,13 @@ impl Observer for Silent {}
 /// of cheaper ones, until no map changes, the collection is consistent, or the iteration cap.
 ///
 /// # Arguments
-/// * `maps` — the input collection M⁰ (complete: every ordered pair of distinct shapes).
+/// * `maps` — the input collection M⁰: every ordered pair of distinct shapes, or a sparse map
+///   graph (both directions of each of its edges); see [`Improvement::completion`] for maps
+///   between the other pairs.
 /// * `metrics` — one [`Metric`] per shape, on that shape's points.
 ///
 /// # Errors
-/// [`Error::InvalidMaps`] when `maps` is incomplete or the metrics do not fit it, or
+/// [`Error::InvalidMaps`] when a map lacks its reverse or the metrics do not fit, or
 /// [`Error::Lp`] when the LP backend fails.
 ///
 /// # Complexity
@@ -301,7 +398,12 @@ pub fn improve(
         };
         if let Some(stop) = stop {
             iterations.push(row);
-            return Ok(finish(current, iterations, stop));
+            return Ok(Improvement::new(
+                current,
+                iterations,
+                stop,
+                options.path_tolerance,
+            ));
         }
         row.paths = paths;
         row.maps_changed = changed;
@@ -328,13 +430,16 @@ fn above_noise(triangles: &[TriangleCost], q: f64) -> Vec<TriangleCost> {
         .collect()
 }
 
-/// Checks that `maps` is complete and `metrics` fit its shapes.
+/// Checks that `maps` has both directions of every edge it has, and `metrics` fit its shapes.
+/// (A sparse graph is fine: only its own triangles enter the LP, and its maps are rerouted
+/// along paths within it.)
 fn check_inputs(maps: &MapCollection, metrics: &[Metric]) -> Result<()> {
     let n = maps.shape_count();
-    if !maps.is_complete() {
-        return Err(Error::InvalidMaps(
-            "the consistency optimization needs a map for every ordered pair".into(),
-        ));
+    if let Some((i, j)) = maps.pairs().find(|&(i, j)| maps.get(j, i).is_none()) {
+        return Err(Error::InvalidMaps(format!(
+            "the consistency optimization needs both directions of every map: \
+             shape {i} maps to shape {j} but not back"
+        )));
     }
     if metrics.len() != n || (0..n).any(|i| metrics[i].len() != maps.size(i)) {
         return Err(Error::InvalidMaps(
@@ -344,35 +449,71 @@ fn check_inputs(maps: &MapCollection, metrics: &[Metric]) -> Result<()> {
     Ok(())
 }
 
+/// The symmetric edge `costs` on the pairs that have a map, `f64::INFINITY` elsewhere.
+///
+/// An edge of a sparse graph that lies in no triangle has no LP row: nothing checks its map,
+/// and Problem 2 would leave its cost at 0, making it the cheapest way anywhere. It gets the
+/// largest cost of any edge instead, so paths use unchecked maps only where nothing else
+/// connects (a complete graph of three or more shapes has no such edge).
+fn graph_costs(maps: &MapCollection, costs: &[f64]) -> Vec<f64> {
+    let n = maps.shape_count();
+    let mut checked = vec![false; n * n];
+    if !maps.is_complete() {
+        for [i, j, k] in cycles::triangles(maps) {
+            for (a, b) in [(i, j), (j, k), (i, k)] {
+                checked[a * n + b] = true;
+                checked[b * n + a] = true;
+            }
+        }
+    }
+    let largest = largest_finite(costs);
+    (0..n * n)
+        .map(|k| {
+            let (i, j) = (k / n, k % n);
+            if i == j || maps.get(i, j).is_none() {
+                f64::INFINITY
+            } else if checked[k] || maps.is_complete() {
+                costs[k]
+            } else {
+                largest
+            }
+        })
+        .collect()
+}
+
+fn largest_finite(costs: &[f64]) -> f64 {
+    costs
+        .iter()
+        .cloned()
+        .filter(|c| c.is_finite())
+        .fold(0.0, f64::max)
+}
+
 /// One rerouting step: shortest paths under the symmetric edge `costs` (lengths within
-/// `tolerance` × the largest cost tie), every map replaced by the composition along its path.
-/// Returns the paths, the new collection and how many maps changed.
+/// `tolerance` × the largest cost tie) through the pairs that have maps, and every map
+/// replaced by the composition along its path. Returns the paths (`[i * n + j]`, empty for
+/// pairs without a map), the new collection and how many maps changed.
 fn reroute(
     current: &MapCollection,
     costs: &[f64],
     tolerance: f64,
 ) -> Result<(Vec<Vec<usize>>, MapCollection, usize)> {
     let n = current.shape_count();
-    let largest = costs
-        .iter()
-        .cloned()
-        .filter(|c| c.is_finite())
-        .fold(0.0, f64::max);
-    let paths = paths::shortest_paths(n, costs, tolerance * largest);
+    let trees = PathTrees::new(
+        n,
+        &graph_costs(current, costs),
+        tolerance * largest_finite(costs),
+    );
+    let mut paths = vec![Vec::new(); n * n];
+    for (i, j) in current.pairs() {
+        paths[i * n + j] = trees.path(i, j);
+    }
     let next = compose_all(current, &paths)?;
     let changed = current
         .pairs()
         .filter(|&(i, j)| current.get(i, j) != next.get(i, j))
         .count();
     Ok((paths, next, changed))
-}
-
-fn finish(maps: MapCollection, iterations: Vec<Iteration>, stop: StopReason) -> Improvement {
-    Improvement {
-        maps,
-        iterations,
-        stop,
-    }
 }
 
 /// m^{k+1}_ij = the composition of Mᵏ's maps along `paths[i * n + j]`, for every pair.

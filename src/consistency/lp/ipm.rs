@@ -43,7 +43,11 @@ use crate::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::{Conj, Mat, MatMut, Par};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, MatMut, Par, Side};
 
 /// Settings of the interior-point method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +59,9 @@ pub(crate) struct IpmOptions {
     pub max_iterations: usize,
     /// Most Gondzio centrality correctors per iteration.
     pub correctors: usize,
+    /// Factorise M sparsely when that pays ([`SparseNormal::worth_it`]); false always
+    /// factorises it dense (for tests comparing the two).
+    pub allow_sparse: bool,
 }
 
 impl Default for IpmOptions {
@@ -63,6 +70,7 @@ impl Default for IpmOptions {
             tolerance: 1e-9,
             max_iterations: 100,
             correctors: 2,
+            allow_sparse: true,
         }
     }
 }
@@ -78,6 +86,9 @@ pub(crate) struct IpmSolution {
     /// Interior-point iterations (one Cholesky factorisation each).
     #[allow(dead_code)]
     pub iterations: usize,
+    /// Whether M was factorised sparsely.
+    #[allow(dead_code)]
+    pub sparse: bool,
 }
 
 /// The scaled LP, with its rows' edges sorted increasingly.
@@ -197,6 +208,9 @@ struct Normal {
     l32: Mat<f32>,
     /// S.
     scale: Vec<f64>,
+    /// M's sparse factorisation, when M is sparse enough to gain from it (then `l64` and
+    /// `l32` stay empty and every iteration factorises in f64).
+    sparse: Option<SparseNormal>,
     mode: Factor,
     /// Whether f32 factors are still worth trying (cleared once PCG fails to converge: M only
     /// gets worse conditioned as the iteration proceeds).
@@ -227,16 +241,24 @@ fn weighted_norm(r: &[f64], x: &[f64]) -> f64 {
 }
 
 impl Normal {
-    fn new(nv: usize, m: usize) -> Self {
+    fn new(lp: &Scaled, allow_sparse: bool) -> Self {
+        let (nv, m) = (lp.w.len(), lp.rows.len());
         let par = Par::rayon(rayon::current_num_threads().max(1));
-        let req = llt::factor::cholesky_in_place_scratch::<f64>(nv, par, Default::default())
-            .or(llt::solve::solve_in_place_scratch::<f64>(nv, 1, par));
+        let sparse = if allow_sparse {
+            SparseNormal::worth_it(lp, par)
+        } else {
+            None
+        };
+        let dense = if sparse.is_some() { 0 } else { nv };
+        let req = llt::factor::cholesky_in_place_scratch::<f64>(dense, par, Default::default())
+            .or(llt::solve::solve_in_place_scratch::<f64>(dense, 1, par));
         Normal {
-            l64: Mat::zeros(nv, nv),
-            l32: Mat::zeros(nv, nv),
+            l64: Mat::zeros(dense, dense),
+            l32: Mat::zeros(dense, dense),
             scale: vec![0.0; nv],
+            try_single: sparse.is_none(),
+            sparse,
             mode: Factor::Double,
-            try_single: true,
             par,
             mem: MemBuffer::new(req),
             r: vec![0.0; nv],
@@ -314,6 +336,12 @@ impl Normal {
 
     /// Assembles M in f64 (lower triangle) and factorises it in place.
     fn factor_double(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
+        if let Some(sparse) = &mut self.sparse {
+            sparse.factor(lp, d, diag, self.par)?;
+            self.mode = Factor::Double;
+            self.doubles += 1;
+            return Ok(());
+        }
         let nv = diag.len();
         for j in 0..nv {
             let col = self.l64.col_as_slice_mut(j);
@@ -363,6 +391,10 @@ impl Normal {
 
     /// v ← L⁻ᵀ L⁻¹ v with the f64 factor.
     fn solve_double(&mut self, v: &mut [f64]) {
+        if let Some(sparse) = &mut self.sparse {
+            sparse.solve(v, self.par);
+            return;
+        }
         let n = v.len();
         llt::solve::solve_in_place_with_conj(
             self.l64.as_ref(),
@@ -501,6 +533,152 @@ impl Normal {
     }
 }
 
+/// Fewest variables for which a sparse factorisation of M is considered: below, the dense one
+/// takes milliseconds anyway.
+const SPARSE_MIN_VARIABLES: usize = 1000;
+/// A sparse factorisation is used when its factor holds at most this fraction of the entries
+/// of a dense lower triangle. A complete map graph fills in almost completely (M couples every
+/// two edges that share a shape); a k-nearest-neighbour graph keeps M local.
+const SPARSE_MAX_FILL: f64 = 0.15;
+
+/// M = AᵀDA + diag as a sparse matrix with a fixed pattern (two edges are coupled when they
+/// share a triangle), its symbolic Cholesky factorisation (fill-reducing AMD order, computed
+/// once per solve) and the numeric factor of the current iteration.
+struct SparseNormal {
+    /// Lower triangle of M in compressed columns: column pointers and row indices.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// M's values on that pattern.
+    values: Vec<f64>,
+    /// Where each edge's diagonal entry, and each LP row's three off-diagonal entries
+    /// (b, a), (c, a), (c, b), sit in `values`.
+    diagonal: Vec<usize>,
+    couplings: Vec<[usize; 3]>,
+    symbolic: SymbolicCholesky<usize>,
+    factor: Vec<f64>,
+    mem: MemBuffer,
+}
+
+impl SparseNormal {
+    /// The sparse structure of `lp`'s M, when it has enough variables and its factor fills
+    /// in little enough ([`SPARSE_MIN_VARIABLES`], [`SPARSE_MAX_FILL`]).
+    fn worth_it(lp: &Scaled, par: Par) -> Option<SparseNormal> {
+        let nv = lp.w.len();
+        if nv < SPARSE_MIN_VARIABLES {
+            return None;
+        }
+        let mut below: Vec<Vec<usize>> = (0..nv).map(|e| vec![e]).collect();
+        for &[a, b, c] in &lp.rows {
+            let (a, b, c) = (a as usize, b as usize, c as usize);
+            below[a].push(b);
+            below[a].push(c);
+            below[b].push(c);
+        }
+        let mut col_ptr = Vec::with_capacity(nv + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for mut column in below {
+            column.sort_unstable();
+            column.dedup();
+            row_idx.extend(column);
+            col_ptr.push(row_idx.len());
+        }
+        let dense_lower = nv as f64 * (nv as f64 + 1.0) / 2.0;
+        if row_idx.len() as f64 > SPARSE_MAX_FILL * dense_lower {
+            return None;
+        }
+        let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .ok()?;
+        if symbolic.len_val() as f64 > SPARSE_MAX_FILL * dense_lower {
+            return None;
+        }
+        let position = |row: usize, col: usize| {
+            let column = &row_idx[col_ptr[col]..col_ptr[col + 1]];
+            col_ptr[col] + column.binary_search(&row).expect("entry of the pattern")
+        };
+        let diagonal = (0..nv).map(|e| position(e, e)).collect();
+        let couplings = lp
+            .rows
+            .iter()
+            .map(|r| {
+                let [a, b, c] = r.map(|e| e as usize);
+                [position(b, a), position(c, a), position(c, b)]
+            })
+            .collect();
+        let req = symbolic
+            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
+        Some(SparseNormal {
+            values: vec![0.0; row_idx.len()],
+            factor: vec![0.0; symbolic.len_val()],
+            mem: MemBuffer::new(req),
+            col_ptr,
+            row_idx,
+            diagonal,
+            couplings,
+            symbolic,
+        })
+    }
+
+    /// Assembles M from the row weights `d` and the diagonal `diag`, and factorises it, with
+    /// the dense path's safeguard for pivots that round-off drives to zero.
+    fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64], par: Par) -> Result<()> {
+        self.values.fill(0.0);
+        for (e, &g) in diag.iter().enumerate() {
+            self.values[self.diagonal[e]] = g;
+        }
+        for ((&d, r), coupling) in d.iter().zip(&lp.rows).zip(&self.couplings) {
+            for &e in r {
+                self.values[self.diagonal[e as usize]] += d;
+            }
+            for &p in coupling {
+                self.values[p] += d;
+            }
+        }
+        let max_diag = self
+            .diagonal
+            .iter()
+            .map(|&p| self.values[p])
+            .fold(0.0, f64::max);
+        let regularization = LltRegularization {
+            dynamic_regularization_delta: 1e64 * max_diag.max(1.0),
+            dynamic_regularization_epsilon: 1e-30 * max_diag,
+        };
+        let nv = diag.len();
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(nv, nv, &self.col_ptr, None, &self.row_idx);
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.factor,
+                SparseColMatRef::new(pattern, &self.values),
+                Side::Lower,
+                regularization,
+                par,
+                MemStack::new(&mut self.mem),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| Error::Lp(format!("normal equations (sparse): {e:?}")))
+    }
+
+    /// v ← M⁻¹ v with the current factor.
+    fn solve(&mut self, v: &mut [f64], par: Par) {
+        let n = v.len();
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(v, n, 1),
+            par,
+            MemStack::new(&mut self.mem),
+        );
+    }
+}
+
 /// Solves `minimize wᵀx s.t. x_a + x_b + x_c ≥ b_γ for every row γ = ([a, b, c], b_γ), x ≥ 0`
 /// with `b_γ > 0` and `w > 0`.
 ///
@@ -518,6 +696,7 @@ pub(crate) fn solve(
             x: vec![0.0; nv],
             y: Vec::new(),
             iterations: 0,
+            sparse: false,
         });
     }
     let w_scale = weights.iter().copied().fold(0.0, f64::max);
@@ -563,7 +742,7 @@ pub(crate) fn solve(
         rhs: vec![0.0; nv],
     };
     start(&lp, &mut k);
-    let mut normal = Normal::new(nv, m);
+    let mut normal = Normal::new(&lp, options.allow_sparse);
     let total = (nv + m) as f64;
     for iteration in 0..options.max_iterations {
         // Residuals and the stopping test.
@@ -586,6 +765,7 @@ pub(crate) fn solve(
                 x: k.x.iter().map(|x| x * b_scale).collect(),
                 y: k.y.iter().map(|y| y * w_scale).collect(),
                 iterations: iteration,
+                sparse: normal.sparse.is_some(),
             });
         }
         // Normal matrix.
@@ -752,5 +932,85 @@ fn direction(
         Err(Error::Lp(
             "interior point: the Newton direction broke down".into(),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A band of shapes around a ring, each joined to the next `width`: edges {i, i + d},
+    /// triangles {i, i + a, i + b} for 0 < a < b ≤ width, with pseudo-random C_γ; the kind of
+    /// local map graph a K-nearest-neighbour collection gives. Returns (weights, rows).
+    fn ring(n: usize, width: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let edge = |i: usize, d: usize| i * width + d - 1;
+        let mut rows = Vec::new();
+        for i in 0..n {
+            for a in 1..=width {
+                for b in a + 1..=width {
+                    let ja = (i + a) % n;
+                    rows.push(([edge(i, a), edge(i, b), edge(ja, b - a)], 0.05 + next()));
+                }
+            }
+        }
+        let mut sums = vec![0.0; n * width];
+        for (r, c) in &rows {
+            for &e in r {
+                sums[e] += c;
+            }
+        }
+        (sums.iter().map(|s| 1.0 / s).collect(), rows)
+    }
+
+    #[test]
+    fn sparse_and_dense_factorisations_reach_the_same_optimum() {
+        let (w, rows) = ring(300, 5, 7);
+        let sparse = solve(&w, &rows, &IpmOptions::default()).unwrap();
+        let dense_options = IpmOptions {
+            allow_sparse: false,
+            ..IpmOptions::default()
+        };
+        let dense = solve(&w, &rows, &dense_options).unwrap();
+        assert!(sparse.sparse && !dense.sparse);
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(&sparse.x), objective(&dense.x));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        for (r, c) in &rows {
+            let lhs: f64 = r.iter().map(|&e| sparse.x[e]).sum();
+            assert!(lhs >= c - 1e-7, "row {r:?}: {lhs} < {c}");
+        }
+    }
+
+    #[test]
+    fn sparse_factorisation_gives_the_same_bits_on_one_or_two_threads() {
+        let (w, rows) = ring(250, 5, 3);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| solve(&w, &rows, &IpmOptions::default()).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert!(one.sparse);
+        assert!(one
+            .x
+            .iter()
+            .zip(&two.x)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
+    fn small_or_dense_problems_stay_dense() {
+        // Below the size threshold the dense factorisation is always used.
+        let (w, rows) = ring(60, 5, 1);
+        assert!(!solve(&w, &rows, &IpmOptions::default()).unwrap().sparse);
     }
 }

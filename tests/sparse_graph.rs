@@ -1,0 +1,189 @@
+//! Sparse map graphs (`--neighbors K`): Algorithm 1 on the triangles of a graph that lacks
+//! most pairs, and every pair's map completed along shortest paths.
+
+use contourmaps::consistency::{improve, ImproveOptions, Silent};
+use contourmaps::io::load_collection;
+use contourmaps::output::{write_run, Staging};
+use contourmaps::pipeline::{pairs_to_match, prepare, run, NoProgress, RunOptions};
+use contourmaps::{ContourMap, Error, MapCollection, Metric};
+use std::path::Path;
+
+const POINTS: usize = 32;
+
+/// `n` shapes on a ring, each with identity maps to the next `width`; the map {0, 1} (both
+/// directions) shifted by `shift` points.
+fn ring_graph(n: usize, width: usize, shift: u32) -> (MapCollection, Vec<Metric>) {
+    let mut maps = MapCollection::new(vec![POINTS; n]);
+    for i in 0..n {
+        for d in 1..=width {
+            let j = (i + d) % n;
+            maps.insert(i, j, ContourMap::identity(POINTS)).unwrap();
+            maps.insert(j, i, ContourMap::identity(POINTS)).unwrap();
+        }
+    }
+    let p = POINTS as u32;
+    let forward = ContourMap::new((0..p).map(|q| (q + shift) % p).collect());
+    let backward = ContourMap::new((0..p).map(|q| (q + p - shift) % p).collect());
+    maps.insert(0, 1, forward).unwrap();
+    maps.insert(1, 0, backward).unwrap();
+    (maps, vec![Metric::Uniform { len: POINTS }; n])
+}
+
+#[test]
+fn a_bad_map_in_a_sparse_graph_is_repaired_and_every_pair_completed() {
+    let (n, width) = (12, 3);
+    let (maps, metrics) = ring_graph(n, width, 5);
+    assert!(!maps.is_complete());
+    let result = improve(&maps, &metrics, &ImproveOptions::default(), &mut Silent).unwrap();
+    // The bad edge lies in triangles with good ones only: the LP blames it alone and it is
+    // rerouted through a common neighbour, which gives the exact identity.
+    assert!(result.maps.get(0, 1).unwrap().is_identity());
+    assert_eq!(result.iterations.last().unwrap().consistency, 0.0);
+    // The graph keeps its edges; no map appears for a pair outside it.
+    assert_eq!(result.maps.pairs().count(), maps.pairs().count());
+    assert!(result.maps.get(0, 6).is_none());
+    // Every pair is completed through the graph: composed identities are the identity.
+    let trees = result
+        .completion
+        .as_ref()
+        .expect("a sparse graph is completed");
+    assert!(trees.is_connected());
+    let path = trees.path(0, 6);
+    assert_eq!(path.len(), 3, "0 → 6 takes two hops of width 3: {path:?}");
+    assert!(path.windows(2).all(|e| maps.get(e[0], e[1]).is_some()));
+    let complete = result.complete_maps().unwrap();
+    assert!(complete.is_complete());
+    for (i, j) in complete.pairs() {
+        assert!(complete.get(i, j).unwrap().is_identity(), "{i} → {j}");
+        assert_eq!(
+            &result.final_map(i, j).unwrap(),
+            complete.get(i, j).unwrap()
+        );
+    }
+    // Expanded paths run over original maps only, for every pair.
+    let expanded = result.expanded_paths();
+    for i in 0..n {
+        for j in (0..n).filter(|&j| j != i) {
+            let p = &expanded[i * n + j];
+            assert_eq!((p[0], *p.last().unwrap()), (i, j));
+            assert!(p.windows(2).all(|e| maps.get(e[0], e[1]).is_some()));
+        }
+    }
+    assert!(result.usage().iter().sum::<usize>() >= n * (n - 1));
+}
+
+#[test]
+fn a_map_without_its_reverse_is_refused() {
+    let (mut maps, metrics) = ring_graph(6, 2, 0);
+    maps.insert(0, 3, ContourMap::identity(POINTS)).unwrap();
+    match improve(&maps, &metrics, &ImproveOptions::default(), &mut Silent) {
+        Err(Error::InvalidMaps(message)) => {
+            assert!(message.contains("shape 0 maps to shape 3"), "{message}")
+        }
+        other => panic!("expected InvalidMaps, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_disconnected_graph_has_no_map_between_its_parts() {
+    // Two separate triangles.
+    let mut maps = MapCollection::new(vec![POINTS; 6]);
+    for (a, b) in [(0, 1), (1, 2), (0, 2), (3, 4), (4, 5), (3, 5)] {
+        maps.insert(a, b, ContourMap::identity(POINTS)).unwrap();
+        maps.insert(b, a, ContourMap::identity(POINTS)).unwrap();
+    }
+    let metrics = vec![Metric::Uniform { len: POINTS }; 6];
+    let result = improve(&maps, &metrics, &ImproveOptions::default(), &mut Silent).unwrap();
+    assert!(result.final_map(0, 2).unwrap().is_identity());
+    assert!(matches!(result.final_map(0, 4), Err(Error::InvalidMaps(_))));
+    assert!(result.complete_maps().is_err());
+}
+
+fn airplanes() -> contourmaps::io::Collection {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/airplanes");
+    load_collection(&dir, &Default::default()).unwrap()
+}
+
+#[test]
+fn nearest_neighbour_graph_of_the_airplanes() {
+    let collection = airplanes();
+    let options = RunOptions::default()
+        .with_points(64)
+        .with_neighbors(Some(4));
+    let (shapes, _) = prepare(&collection, &options);
+    let n = shapes.len();
+    let pairs = pairs_to_match(&shapes, &options);
+    // Each shape's 4 nearest at least, far fewer than every pair.
+    let mut degree = vec![0; n];
+    for &(i, j) in &pairs {
+        assert!(i < j);
+        degree[i] += 1;
+        degree[j] += 1;
+    }
+    assert!(degree.iter().all(|&d| d >= 4), "{degree:?}");
+    assert!(pairs.len() < n * (n - 1) / 4);
+    // K ≥ n − 1 is every pair.
+    let all = pairs_to_match(&shapes, &options.clone().with_neighbors(Some(n - 1)));
+    assert_eq!(all.len(), n * (n - 1) / 2);
+}
+
+#[test]
+fn airplanes_with_eight_neighbours_end_to_end() {
+    let collection = airplanes();
+    let options = RunOptions::default().with_neighbors(Some(8));
+    let result = run(&collection, &options, &NoProgress).unwrap();
+    let n = result.shapes.len();
+    let graph = result.initial.pairs().count();
+    assert!(graph < n * (n - 1), "a sparse graph: {graph} maps");
+    // Every pair has a final map, materialised (it fits the default limit).
+    let complete = result.final_maps();
+    assert!(complete.is_complete());
+    // The final maps of all pairs, most composed through the graph, are accurate (measured
+    // 0.003; the same collection matched densely ends at 0.004, README), while the graph's
+    // own DTW maps start at 0.06.
+    let last = result.accuracy.last().unwrap();
+    let errors: Vec<f64> = complete
+        .pairs()
+        .filter_map(|(i, j)| last[i * n + j].landmark)
+        .collect();
+    assert_eq!(errors.len(), n * (n - 1));
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    assert!(mean < 0.01, "mean landmark error of all final maps: {mean}");
+
+    // The written run: final maps for every pair, DTW costs only for the graph's.
+    let out = tempfile::tempdir().unwrap();
+    let target = out.path().join("run");
+    let staging = Staging::new(&target).unwrap();
+    write_run(&result, &staging, &[]).unwrap();
+    staging.commit().unwrap();
+    let count_rows = |file: &str| {
+        csv::Reader::from_path(target.join(file))
+            .unwrap()
+            .records()
+            .count()
+    };
+    assert_eq!(count_rows("maps/final.csv"), n * (n - 1) * 256);
+    assert_eq!(count_rows("maps/initial.csv"), graph * 256);
+    let mut reader = csv::Reader::from_path(target.join("pairs.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), n * (n - 1));
+    let with_cost = rows.iter().filter(|r| !r[2].is_empty()).count();
+    assert_eq!(with_cost, graph);
+
+    // Past the completion limit only the graph's maps are kept, and any other pair is
+    // composed on demand to the same map.
+    let lazy = run(
+        &collection,
+        &options.clone().with_complete_limit(0),
+        &NoProgress,
+    )
+    .unwrap();
+    assert!(lazy.completed.is_none());
+    assert_eq!(lazy.final_maps().pairs().count(), graph);
+    for (i, j) in complete.pairs().step_by(7) {
+        assert_eq!(
+            &lazy.improvement.final_map(i, j).unwrap(),
+            complete.get(i, j).unwrap()
+        );
+    }
+}
