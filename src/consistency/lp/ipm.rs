@@ -20,9 +20,9 @@
 //! correctors and separate primal and dual step lengths, started from a point that is primal
 //! and dual feasible (x = 1 covers every row of the scaled problem; y is chosen so that
 //! Aᵀy ≤ w/2), on a problem scaled so that max b = max w = 1. It stops when the relative duality
-//! gap and both relative infeasibilities are below [`IpmOptions::tolerance`] (1e-9), so the
-//! objective agrees with the true optimum to about that tolerance (measured: 1e-11 against
-//! Clarabel on DTW instances).
+//! gap and both relative infeasibilities are below [`IpmOptions::tolerance`] (1e-9), or when
+//! round-off stalls the gap within ten times that, so the objective agrees with the true
+//! optimum to about that tolerance (measured: 1e-11 against Clarabel on DTW instances).
 //!
 //! Mixed precision: while the iterate is far from the optimum, M is well conditioned once
 //! scaled to a unit diagonal, so it is factorised in f32 (twice the flop rate of f64, half the
@@ -30,6 +30,10 @@
 //! the exact M (from the rows, O(rows) per product). When the f32 factor breaks down or CG
 //! needs more than [`MAX_CG`] steps, M is factorised in f64 from then on. At n = 100 (4,950
 //! edges) about two thirds of the iterations run in f32.
+//!
+//! Sparse map graphs (`--neighbors`) give an M whose Cholesky factor stays sparse; then M is
+//! assembled on its fixed pattern and factorised by faer's supernodal sparse Cholesky in f64
+//! instead ([`SparseNormal`]).
 //!
 //! Everything but the factorisation and the triangular solves runs sequentially in a fixed
 //! order, and faer's Cholesky partitions its work without splitting any dot product across
@@ -744,6 +748,7 @@ pub(crate) fn solve(
     start(&lp, &mut k);
     let mut normal = Normal::new(&lp, options.allow_sparse);
     let total = (nv + m) as f64;
+    let mut previous_gap = f64::INFINITY;
     for iteration in 0..options.max_iterations {
         // Residuals and the stopping test.
         lp.mul(&k.x, &mut k.row_tmp);
@@ -760,7 +765,13 @@ pub(crate) fn solve(
         let gap = (primal - dual).abs() / primal.abs().max(dual.abs()).max(1e-300);
         let pinf = norm_inf(&k.rp) / (1.0 + 1.0);
         let dinf = norm_inf(&k.rd) / (1.0 + 1.0);
-        if gap <= options.tolerance && pinf <= options.tolerance && dinf <= options.tolerance {
+        // Near the optimum round-off can stall the gap just above the tolerance (seen on
+        // DTW instances: seven more f64 factorisations at a gap of 3.3e-9); within ten times
+        // the tolerance, a step that no longer halves the gap ends the solve.
+        let feasible = pinf <= options.tolerance && dinf <= options.tolerance;
+        let stalled = gap <= 10.0 * options.tolerance && gap > 0.5 * previous_gap;
+        previous_gap = gap;
+        if feasible && (gap <= options.tolerance || stalled) {
             return Ok(IpmSolution {
                 x: k.x.iter().map(|x| x * b_scale).collect(),
                 y: k.y.iter().map(|y| y * w_scale).collect(),
