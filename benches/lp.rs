@@ -3,6 +3,8 @@
 //! Instances: DTW maps between the first n MPEG-7 outlines taken round-robin over the classes
 //! (as `examples/scale.rs` takes them), 128 points each, built once outside the timing loop.
 //! The native solver runs at every size; Clarabel only up to n = 50 (about 250 s at 100).
+//! `lp_sparse` solves the LP of a `--neighbors 20` graph of n = 500 and 1,300 outlines (64
+//! points), whose normal equations the native solver factorises sparsely.
 //! `cargo bench --bench lp` (add `-- lp/native` to run one group).
 
 use contourmaps::consistency::cycles::{triangle_costs, TriangleCost};
@@ -68,5 +70,45 @@ fn bench_cycle_costs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_lp, bench_cycle_costs);
+/// The triangle costs of the `--neighbors 20` map graph of the first `n` outlines at 64 points.
+fn sparse_instance(n: usize) -> Vec<TriangleCost> {
+    use contourmaps::io::{read_polyline, Collection, InputShape};
+    use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
+    let shapes = mpeg7_files(n)
+        .iter()
+        .map(|path| InputShape {
+            name: path.file_stem().unwrap().to_string_lossy().into_owned(),
+            path: path.clone(),
+            contour: read_polyline(path).expect("mpeg7 outline"),
+            labels: None,
+            landmarks: None,
+        })
+        .collect();
+    let collection = Collection {
+        folder: PathBuf::new(),
+        shapes,
+        skipped: Vec::new(),
+    };
+    let options = RunOptions::default()
+        .with_points(64)
+        .with_neighbors(Some(20));
+    let (prepared, _) = prepare(&collection, &options);
+    let maps = match_pairs(&prepared, &options, &NoProgress).maps;
+    triangle_costs(&maps, &vec![Metric::Uniform { len: 64 }; n])
+}
+
+fn bench_lp_sparse(c: &mut Criterion) {
+    let mut group = c.benchmark_group("lp_sparse");
+    group.sample_size(10);
+    for n in [500, 1300] {
+        let triangles = sparse_instance(n);
+        let options = LpOptions::default();
+        group.bench_with_input(BenchmarkId::new("native", n), &n, |bench, &n| {
+            bench.iter(|| solve_problem2(n, &triangles, &options).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_lp, bench_cycle_costs, bench_lp_sparse);
 criterion_main!(benches);

@@ -387,19 +387,16 @@ fn front_end_options_are_checked_and_recorded() {
     let input = tmp.path().join("in");
     fs::create_dir(&input).unwrap();
     write_collection(&input);
-    for bad in ["-1", "inf"] {
+    for bad in ["--step-penalty=-1", "--step-penalty=inf", "--neighbors=1"] {
         let result = binary()
-            .args([
-                "run",
-                input.to_str().unwrap(),
-                &format!("--step-penalty={bad}"),
-            ])
+            .args(["run", input.to_str().unwrap(), bad])
             .args(["--out", tmp.path().join("bad").to_str().unwrap()])
             .output()
             .unwrap();
         assert!(!result.status.success());
         let stderr = String::from_utf8_lossy(&result.stderr);
-        assert!(stderr.contains("--step-penalty"), "{stderr}");
+        let flag = bad.split('=').next().unwrap();
+        assert!(stderr.contains(flag), "{stderr}");
         assert!(!tmp.path().join("bad").exists());
     }
     let out = tmp.path().join("multi");
@@ -418,6 +415,14 @@ fn front_end_options_are_checked_and_recorded() {
         serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["options"]["features"], "multiscale");
     assert_eq!(summary["options"]["step_penalty"], 0.5);
+    // A sparse map graph: fewer pairs matched, every ordered pair's final map written.
+    let sparse = tmp.path().join("sparse");
+    run(&input, &sparse, &["--neighbors", "2", "--no-render"]);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(sparse.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["options"]["neighbors"], 2);
+    assert!(summary["matched_pairs"].as_u64().unwrap() < 15, "{summary}");
+    assert_eq!(summary["final_maps"], 30);
     // The front end changes the maps: plain DTW on curvature gives other ones here.
     let plain = tmp.path().join("plain");
     run(&input, &plain, &["--step-penalty", "0", "--no-render"]);
