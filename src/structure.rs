@@ -194,28 +194,45 @@ fn two_sum(similarity: &DMatrix<f64>, order: &[usize]) -> f64 {
     total
 }
 
+/// Most shapes for which [`seriate`] refines the spectral order by local search: each move
+/// costs O(n³), and a collection that is no sequence (hundreds of mixed shapes) can take many
+/// moves; beyond this the Fiedler order is kept as it is.
+pub const REFINE_MAX_SHAPES: usize = 300;
+
 /// Local search on the 2-SUM objective: repeatedly reverses the segment of `order` whose
-/// reversal lowers it most (by more than a relative 1e-12), until none does. Reversing a
-/// segment keeps the distances within it and changes only those to the shapes outside, so
-/// each candidate costs O(len · n).
+/// reversal lowers it most (by more than a relative 1e-12), until none does.
+///
+/// Reversing [a, b) moves position p to c − p (c = a + b − 1) and keeps the distances within
+/// the segment, so it changes the objective by Σ_{p ∈ [a,b)} (c − 2p) Σ_{q ∉ [a,b)} s_pq (c − 2q).
+/// With per-position prefix sums of s_pq and of s_pq · q, each inner sum is O(1), a candidate
+/// O(b − a), and a move O(n³) (1,300 shapes: a second or two).
 fn refine(similarity: &DMatrix<f64>, order: &mut [usize]) {
     let n = order.len();
     let tolerance = 1e-12 * two_sum(similarity, order).max(f64::MIN_POSITIVE);
+    let width = n + 1;
+    // sums[p][q] = Σ_{q' < q} s(p, q'), weighted[p][q] the same with weight q', by position.
+    let mut sums = vec![0.0; n * width];
+    let mut weighted = vec![0.0; n * width];
     // Each accepted move lowers the objective, so the loop ends; the cap is a safeguard.
     for _ in 0..n * n {
+        for p in 0..n {
+            let (row, row_weighted) = (&mut sums[p * width..], &mut weighted[p * width..]);
+            for q in 0..n {
+                let s = similarity[(order[p], order[q])];
+                row[q + 1] = row[q] + s;
+                row_weighted[q + 1] = row_weighted[q] + s * q as f64;
+            }
+        }
         let mut best = (-tolerance, 0, 0);
         for a in 0..n {
             for b in a + 2..=n {
+                let c = (a + b - 1) as f64;
                 let mut delta = 0.0;
                 for p in a..b {
-                    let moved = (a + b - 1 - p) as f64;
-                    let p_f = p as f64;
-                    for q in (0..a).chain(b..n) {
-                        let q_f = q as f64;
-                        delta += similarity[(order[p], order[q])]
-                            * (moved - p_f)
-                            * (moved + p_f - 2.0 * q_f);
-                    }
+                    let (row, row_weighted) = (&sums[p * width..], &weighted[p * width..]);
+                    let outside = row[a] + row[n] - row[b];
+                    let outside_weighted = row_weighted[a] + row_weighted[n] - row_weighted[b];
+                    delta += (c - 2.0 * p as f64) * (c * outside - 2.0 * outside_weighted);
                 }
                 if delta < best.0 {
                     best = (delta, a, b);
@@ -243,7 +260,8 @@ fn refine(similarity: &DMatrix<f64>, order: &mut [usize]) {
 ///    spanning tree's longest path it uses every pair, so one misleading pair cannot cut the
 ///    sequence.
 /// 3. Segment reversals that lower the 2-SUM objective are applied, best first, until none
-///    does (fixes an end pair the relaxation leaves swapped).
+///    does (fixes an end pair the relaxation leaves swapped); up to [`REFINE_MAX_SHAPES`]
+///    shapes.
 /// 4. The order is read from the end with the lower shape index, so a morph comes back in
 ///    frame order or reversed, and the answer does not depend on the eigenvector's sign.
 ///
@@ -255,8 +273,9 @@ fn refine(similarity: &DMatrix<f64>, order: &mut [usize]) {
 /// When `distances` is not square.
 ///
 /// # Complexity
-/// O(n³) for the eigen decomposition plus O(n⁴) per local-search move (a few moves; 20
-/// shapes take well under a millisecond).
+/// O(n³) for the eigen decomposition plus O(n³) per local-search move (a few moves on a
+/// sequence; 20 shapes take well under a millisecond), the search only up to
+/// [`REFINE_MAX_SHAPES`] shapes.
 pub fn seriate(distances: &DMatrix<f64>) -> Vec<usize> {
     let n = distances.nrows();
     assert_eq!(n, distances.ncols(), "a square distance matrix");
@@ -309,7 +328,9 @@ pub fn seriate(distances: &DMatrix<f64>) -> Vec<usize> {
     if order[0] > order[n - 1] {
         order.reverse();
     }
-    refine(&similarity, &mut order);
+    if n <= REFINE_MAX_SHAPES {
+        refine(&similarity, &mut order);
+    }
     if order[0] > order[n - 1] {
         order.reverse();
     }

@@ -457,8 +457,9 @@ fn check_inputs(maps: &MapCollection, metrics: &[Metric]) -> Result<()> {
 /// connects (a complete graph of three or more shapes has no such edge).
 fn graph_costs(maps: &MapCollection, costs: &[f64]) -> Vec<f64> {
     let n = maps.shape_count();
-    let mut checked = vec![false; n * n];
-    if !maps.is_complete() {
+    let complete = maps.is_complete();
+    let mut checked = vec![complete; n * n];
+    if !complete {
         for [i, j, k] in cycles::triangles(maps) {
             for (a, b) in [(i, j), (j, k), (i, k)] {
                 checked[a * n + b] = true;
@@ -472,7 +473,7 @@ fn graph_costs(maps: &MapCollection, costs: &[f64]) -> Vec<f64> {
             let (i, j) = (k / n, k % n);
             if i == j || maps.get(i, j).is_none() {
                 f64::INFINITY
-            } else if checked[k] || maps.is_complete() {
+            } else if checked[k] {
                 costs[k]
             } else {
                 largest
