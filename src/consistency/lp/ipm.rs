@@ -544,6 +544,10 @@ const SPARSE_MIN_VARIABLES: usize = 1000;
 /// of a dense lower triangle. A complete map graph fills in almost completely (M couples every
 /// two edges that share a shape); a k-nearest-neighbour graph keeps M local.
 const SPARSE_MAX_FILL: f64 = 0.15;
+/// M itself must be at least this sparse for the fill to be worth analysing: a complete graph
+/// of n shapes has about 4/n of its entries (4% at n = 100), a 20-nearest-neighbour graph of
+/// 1,300 shapes 0.3%.
+const SPARSE_MAX_DENSITY: f64 = 0.02;
 
 /// M = AᵀDA + diag as a sparse matrix with a fixed pattern (two edges are coupled when they
 /// share a triangle), its symbolic Cholesky factorisation (fill-reducing AMD order, computed
@@ -564,8 +568,9 @@ struct SparseNormal {
 }
 
 impl SparseNormal {
-    /// The sparse structure of `lp`'s M, when it has enough variables and its factor fills
-    /// in little enough ([`SPARSE_MIN_VARIABLES`], [`SPARSE_MAX_FILL`]).
+    /// The sparse structure of `lp`'s M, when it has enough variables, is sparse itself and
+    /// its factor fills in little enough ([`SPARSE_MIN_VARIABLES`], [`SPARSE_MAX_DENSITY`],
+    /// [`SPARSE_MAX_FILL`]).
     fn worth_it(lp: &Scaled, par: Par) -> Option<SparseNormal> {
         let nv = lp.w.len();
         if nv < SPARSE_MIN_VARIABLES {
@@ -588,7 +593,7 @@ impl SparseNormal {
             col_ptr.push(row_idx.len());
         }
         let dense_lower = nv as f64 * (nv as f64 + 1.0) / 2.0;
-        if row_idx.len() as f64 > SPARSE_MAX_FILL * dense_lower {
+        if row_idx.len() as f64 > SPARSE_MAX_DENSITY * dense_lower {
             return None;
         }
         let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
