@@ -72,23 +72,10 @@ fn bench_cycle_costs(c: &mut Criterion) {
 
 /// The triangle costs of the `--neighbors 20` map graph of the first `n` outlines at 64 points.
 fn sparse_instance(n: usize) -> Vec<TriangleCost> {
-    use contourmaps::io::{read_polyline, Collection, InputShape};
+    use contourmaps::io::outline_collection;
     use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
-    let shapes = mpeg7_files(n)
-        .iter()
-        .map(|path| InputShape {
-            name: path.file_stem().unwrap().to_string_lossy().into_owned(),
-            path: path.clone(),
-            contour: read_polyline(path).expect("mpeg7 outline"),
-            labels: None,
-            landmarks: None,
-        })
-        .collect();
-    let collection = Collection {
-        folder: PathBuf::new(),
-        shapes,
-        skipped: Vec::new(),
-    };
+    let collection = outline_collection(Path::new("mpeg7"), &mpeg7_files(n), &Default::default())
+        .expect("mpeg7 outlines");
     let options = RunOptions::default()
         .with_points(64)
         .with_neighbors(Some(20));

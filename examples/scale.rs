@@ -14,7 +14,7 @@
 
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::consistency::ImproveOptions;
-use contourmaps::io::{read_polyline, Collection, InputShape};
+use contourmaps::io::outline_collection;
 use contourmaps::pipeline::{run, NoProgress, RunOptions};
 use std::path::Path;
 use std::time::Instant;
@@ -66,22 +66,9 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for n in sizes {
         let start = Instant::now();
-        let shapes: Vec<InputShape> = files
-            .iter()
-            .take(n)
-            .map(|path| InputShape {
-                name: path.file_stem().unwrap().to_string_lossy().into_owned(),
-                path: path.clone(),
-                contour: read_polyline(path).expect("mpeg7 outline"),
-                labels: None,
-                landmarks: None,
-            })
-            .collect();
-        let collection = Collection {
-            folder: root.clone(),
-            shapes,
-            skipped: Vec::new(),
-        };
+        let collection =
+            outline_collection(&root, &files[..n.min(files.len())], &Default::default())
+                .unwrap_or_else(|e| panic!("{}", e.full_message()));
         let read = start.elapsed().as_secs_f64();
         let sparse = (n > dense_up_to).then_some(neighbors);
         let options = RunOptions::default()

@@ -121,26 +121,12 @@ fn dtw_instances_match_clarabel() {
 /// The DTW maps of the first `n` MPEG-7 outlines (round-robin over classes) on their
 /// `k`-nearest-neighbour graph, at `points` points, and the C_γ of that graph's triangles.
 fn mpeg7_graph_triangles(n: usize, k: usize, points: usize) -> Vec<TriangleCost> {
-    use contourmaps::io::{read_polyline, Collection, InputShape};
+    use contourmaps::io::outline_collection;
     use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
     let mut files = contourmaps::io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
     files.truncate(n);
-    let shapes = files
-        .iter()
-        .map(|path| InputShape {
-            name: path.file_stem().unwrap().to_string_lossy().into_owned(),
-            path: path.clone(),
-            contour: read_polyline(path).expect("mpeg7 outline"),
-            labels: None,
-            landmarks: None,
-        })
-        .collect();
-    let collection = Collection {
-        folder: root,
-        shapes,
-        skipped: Vec::new(),
-    };
+    let collection = outline_collection(&root, &files, &Default::default()).expect("mpeg7");
     let options = RunOptions::default()
         .with_points(points)
         .with_neighbors(Some(k));

@@ -293,6 +293,33 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
     })
 }
 
+/// A collection of the given outline files, in the given order, each named by its file stem
+/// and without annotations: for subsets of a larger set, such as
+/// [`interleaved_class_files`]'s (the scale example, the LP benches and tests).
+///
+/// # Errors
+/// [`Error::Input`] or [`Error::Io`] for an unreadable outline.
+pub fn outline_collection(
+    folder: &Path,
+    files: &[PathBuf],
+    options: &LoadOptions,
+) -> Result<Collection> {
+    let shapes = files
+        .iter()
+        .map(|path| {
+            let name = path
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            read_shape(&name, path, None, None, options)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Collection {
+        folder: folder.to_path_buf(),
+        shapes,
+        skipped: Vec::new(),
+    })
+}
+
 fn read_shape(
     name: &str,
     path: &Path,
