@@ -25,6 +25,56 @@ fn min(a: f64, b: f64) -> f64 {
     }
 }
 
+/// One stretch of a row with both cells above available: cell k is
+/// `min(diag[k], up[k], cell k − 1) + cost(a, costs[k])`, `before` being cell −1; writes the
+/// cells to `out` and returns the last.
+///
+/// The recurrence is a chain of dependent min/add pairs. Rounding is monotone, so
+/// fl(min(x, y) + c) = min(fl(x + c), fl(y + c)) exactly, and four cells at a time split into
+/// the best way in from above (a chain of its own, independent of `before`) and `before`
+/// carried along the row (four adds and one min on the critical path instead of four of
+/// each); every value is the same, bit for bit, as the plain loop's.
+#[inline(always)]
+fn fill_run<S: Sample>(
+    ai: S,
+    diag: &[f64],
+    up: &[f64],
+    costs: &[S],
+    penalty: f64,
+    mut before: f64,
+    out: &mut [f64],
+) -> f64 {
+    let len = costs.len();
+    let (diag, up, out) = (&diag[..len], &up[..len], &mut out[..len]);
+    let mut k = 0;
+    while k + 4 <= len {
+        let c0 = ai.cost(costs[k]) + penalty;
+        let c1 = ai.cost(costs[k + 1]) + penalty;
+        let c2 = ai.cost(costs[k + 2]) + penalty;
+        let c3 = ai.cost(costs[k + 3]) + penalty;
+        let q0 = min(diag[k], up[k]) + c0;
+        let q1 = min(min(diag[k + 1], up[k + 1]) + c1, q0 + c1);
+        let q2 = min(min(diag[k + 2], up[k + 2]) + c2, q1 + c2);
+        let q3 = min(min(diag[k + 3], up[k + 3]) + c3, q2 + c3);
+        let b0 = before + c0;
+        let b1 = b0 + c1;
+        let b2 = b1 + c2;
+        let b3 = b2 + c3;
+        out[k] = min(q0, b0);
+        out[k + 1] = min(q1, b1);
+        out[k + 2] = min(q2, b2);
+        before = min(q3, b3);
+        out[k + 3] = before;
+        k += 4;
+    }
+    while k < len {
+        before = min(min(diag[k], up[k]), before) + (ai.cost(costs[k]) + penalty);
+        out[k] = before;
+        k += 1;
+    }
+    before
+}
+
 /// First and last column of a path in each row of the doubled table, and its cost.
 struct RowBounds {
     first: Vec<u32>,
@@ -172,10 +222,7 @@ impl CyclicDtw {
                 let diag = &prev[lo - plo..overlap_end - plo];
                 let up = &prev[lo + 1 - plo..=overlap_end - plo];
                 let costs = &bb[lo + 1..=overlap_end];
-                for (k, ((&d, &u), &c)) in diag.iter().zip(up).zip(costs).enumerate() {
-                    before = min(min(d, u), before) + (ai.cost(c) + penalty);
-                    cur[k + 1] = before;
-                }
+                before = fill_run(ai, diag, up, costs, penalty, before, &mut cur[1..]);
             }
             let mut j = overlap_end.max(lo) + 1;
             if j <= hi && j == phi + 1 {

@@ -165,18 +165,22 @@ fn alignment_for<S: Sample>(a: &[S], b: &[S], shift: usize, penalty: f64) -> Ali
 pub(crate) fn linear_path<S: Sample>(a: &[S], b: &[S], penalty: f64) -> (f64, Vec<(u32, u32)>) {
     let (n, m) = (a.len(), b.len());
     let mut table = vec![0.0; n * m];
-    for i in 0..n {
-        for j in 0..m {
-            let cell = a[i].cost(b[j]) + penalty;
-            table[i * m + j] = cell
-                + match (i, j) {
-                    (0, 0) => 0.0f64,
-                    (0, _) => table[j - 1],
-                    (_, 0) => table[(i - 1) * m],
-                    _ => table[(i - 1) * m + j - 1]
-                        .min(table[(i - 1) * m + j])
-                        .min(table[i * m + j - 1]),
-                };
+    // The cell to the left is carried in a register: read back from the table, the chain of
+    // dependent min/add steps would also wait on store-to-load forwarding every cell.
+    let mut left = 0.0;
+    for (j, &bj) in b.iter().enumerate() {
+        left += a[0].cost(bj) + penalty;
+        table[j] = left;
+    }
+    for i in 1..n {
+        let (done, rest) = table.split_at_mut(i * m);
+        let (above, row) = (&done[(i - 1) * m..], &mut rest[..m]);
+        left = above[0] + (a[i].cost(b[0]) + penalty);
+        row[0] = left;
+        for j in 1..m {
+            let best = above[j - 1].min(above[j]).min(left);
+            left = best + (a[i].cost(b[j]) + penalty);
+            row[j] = left;
         }
     }
     let mut path = Vec::with_capacity(n + m);
