@@ -123,10 +123,11 @@ pub fn improve_with(
             maps.clone(),
             vec![first],
             StopReason::SinglePass,
+            None,
             options.path_tolerance,
         ));
     };
-    let (paths, next, changed) = reroute(maps, &weights, options.path_tolerance)?;
+    let (_, paths, next, changed) = reroute(maps, &weights, options.path_tolerance)?;
     first.lp = edge_costs(weights);
     first.paths = paths;
     first.maps_changed = changed;
@@ -143,6 +144,7 @@ pub fn improve_with(
         next,
         vec![first, last],
         StopReason::SinglePass,
+        None,
         options.path_tolerance,
     ))
 }

@@ -264,26 +264,26 @@ impl Improvement {
         Ok(complete)
     }
 
-    /// Builds the result of Algorithm 1 or a baseline, completing a sparse graph's maps
-    /// along shortest paths under the last row's edge costs (lengths within `tolerance` × the
-    /// largest cost tie).
+    /// Builds the result of Algorithm 1 or a baseline. A sparse graph's maps are completed
+    /// along `trees` when given (the shortest paths already found under the last row's costs),
+    /// else along shortest paths under the last row's edge costs (lengths within `tolerance` ×
+    /// the largest cost tie).
     fn new(
         maps: MapCollection,
         iterations: Vec<Iteration>,
         stop: StopReason,
+        trees: Option<PathTrees>,
         tolerance: f64,
     ) -> Improvement {
         let completion = (!maps.is_complete()).then(|| {
-            let costs = &iterations
-                .last()
-                .expect("an improvement has at least one iteration")
-                .lp
-                .costs;
-            PathTrees::new(
-                maps.shape_count(),
-                &graph_costs(&maps, costs),
-                tolerance * largest_finite(costs),
-            )
+            trees.unwrap_or_else(|| {
+                let costs = &iterations
+                    .last()
+                    .expect("an improvement has at least one iteration")
+                    .lp
+                    .costs;
+                path_trees(&maps, costs, tolerance)
+            })
         });
         Improvement {
             maps,
@@ -373,7 +373,7 @@ pub fn improve(
             maps_changed: 0,
         };
         observer.stage(k, "shortest paths");
-        let (mut paths, mut next, mut changed) =
+        let (trees, mut paths, mut next, mut changed) =
             reroute(&current, &row.lp.costs, options.path_tolerance)?;
         if options.consensus {
             for (i, j) in consensus::rejected_reroutes(&current, &next, metrics) {
@@ -402,6 +402,7 @@ pub fn improve(
                 current,
                 iterations,
                 stop,
+                Some(trees),
                 options.path_tolerance,
             ));
         }
@@ -490,21 +491,27 @@ fn largest_finite(costs: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// One rerouting step: shortest paths under the symmetric edge `costs` (lengths within
-/// `tolerance` × the largest cost tie) through the pairs that have maps, and every map
-/// replaced by the composition along its path. Returns the paths (`[i * n + j]`, empty for
-/// pairs without a map), the new collection and how many maps changed.
+/// Shortest paths through the pairs of `maps` that have a map, under the symmetric edge
+/// `costs` ([`graph_costs`]), lengths within `tolerance` × the largest cost tying.
+fn path_trees(maps: &MapCollection, costs: &[f64], tolerance: f64) -> PathTrees {
+    PathTrees::new(
+        maps.shape_count(),
+        &graph_costs(maps, costs),
+        tolerance * largest_finite(costs),
+    )
+}
+
+/// One rerouting step: shortest paths under the symmetric edge `costs` ([`path_trees`])
+/// through the pairs that have maps, and every map replaced by the composition along its
+/// path. Returns the path trees, the paths (`[i * n + j]`, empty for pairs without a map), the
+/// new collection and how many maps changed.
 fn reroute(
     current: &MapCollection,
     costs: &[f64],
     tolerance: f64,
-) -> Result<(Vec<Vec<usize>>, MapCollection, usize)> {
+) -> Result<(PathTrees, Vec<Vec<usize>>, MapCollection, usize)> {
     let n = current.shape_count();
-    let trees = PathTrees::new(
-        n,
-        &graph_costs(current, costs),
-        tolerance * largest_finite(costs),
-    );
+    let trees = path_trees(current, costs, tolerance);
     let mut paths = vec![Vec::new(); n * n];
     for (i, j) in current.pairs() {
         paths[i * n + j] = trees.path(i, j);
@@ -514,7 +521,7 @@ fn reroute(
         .pairs()
         .filter(|&(i, j)| current.get(i, j) != next.get(i, j))
         .count();
-    Ok((paths, next, changed))
+    Ok((trees, paths, next, changed))
 }
 
 /// m^{k+1}_ij = the composition of Mᵏ's maps along `paths[i * n + j]`, for every pair.
