@@ -87,6 +87,26 @@ proptest! {
     }
 
     #[test]
+    fn branch_and_bound_keeps_the_first_least_rotation(
+        a in prop::collection::vec(0i32..4, 48..130),
+        b in prop::collection::vec(0i32..4, 48..130),
+        quarters in 0u32..8,
+    ) {
+        // Long enough for ranges of rotations to be bounded and dropped (only ranges of at
+        // most M / 16 rotations are), with small integers for many exact ties.
+        let penalty = f64::from(quarters) / 4.0;
+        let a: Vec<f64> = a.into_iter().map(f64::from).collect();
+        let b: Vec<f64> = b.into_iter().map(f64::from).collect();
+        let mut dtw = CyclicDtw::new().with_step_penalty(penalty);
+        let costs = dtw.rotation_costs(&a, &b);
+        let least = costs.iter().copied().fold(f64::INFINITY, f64::min);
+        let first = costs.iter().position(|&c| c == least).unwrap();
+        prop_assert_eq!(dtw.best_rotation(&a, &b), (first, least));
+        let oracle = align_cyclic_brute_force_penalized(&a, &b, penalty);
+        prop_assert_eq!(dtw.align(&a, &b), oracle);
+    }
+
+    #[test]
     fn vector_samples_divide_and_conquer_equals_every_rotation(
         a in prop::collection::vec(prop::array::uniform3(0i32..4), 1..24),
         b in prop::collection::vec(prop::array::uniform3(0i32..4), 1..24),

@@ -26,7 +26,7 @@ pub fn align_cyclic_brute_force_penalized<S: Sample>(a: &[S], b: &[S], penalty: 
             best = best.min(total);
         }
     }
-    alignment_for(a, b, best_rotation(&costs), penalty)
+    alignment_for(a, b, best_rotation(&costs), penalty, &mut Vec::new())
 }
 
 /// Two reusable rows of the DTW table, so a rotation allocates nothing.

@@ -109,8 +109,9 @@ impl Alignment {
 /// The cheapest [`Alignment`] over all M rotations (the smallest rotation on ties).
 ///
 /// # Complexity
-/// O(N · M · log M) time by divide and conquer over rotations ([`CyclicDtw`]), plus one
-/// O(N · M) linear DTW to trace the winner's path. [`align_cyclic_brute_force`] gives the same
+/// O(N · M · log M) time at worst by divide and conquer over rotations, with ranges of
+/// rotations that a lower bound rules out dropped unsearched ([`CyclicDtw::best_rotation`]),
+/// plus one O(N · M) linear DTW to trace the winner's path. [`align_cyclic_brute_force`] gives the same
 /// cost in O(N · M²) and serves as the test oracle.
 ///
 /// # Examples
@@ -129,9 +130,9 @@ pub fn align_cyclic<S: Sample>(a: &[S], b: &[S]) -> Alignment {
 impl CyclicDtw {
     /// [`align_cyclic`] with these buffers (reuse one per thread to avoid reallocating).
     pub fn align<S: Sample>(&mut self, a: &[S], b: &[S]) -> Alignment {
-        let costs = self.rotation_costs(a, b);
-        let shift = best_rotation(&costs);
-        alignment_for(a, b, shift, self.penalty())
+        let shift = self.best_rotation(a, b).0;
+        let penalty = self.penalty();
+        alignment_for(a, b, shift, penalty, self.linear_table())
     }
 }
 
@@ -146,11 +147,17 @@ fn best_rotation(costs: &[f64]) -> usize {
     best
 }
 
-/// The alignment of `a` with rotation `shift` of `b`, traced by a full linear DTW.
-fn alignment_for<S: Sample>(a: &[S], b: &[S], shift: usize, penalty: f64) -> Alignment {
+/// The alignment of `a` with rotation `shift` of `b`, traced by a full linear DTW in `table`.
+fn alignment_for<S: Sample>(
+    a: &[S],
+    b: &[S],
+    shift: usize,
+    penalty: f64,
+    table: &mut Vec<f64>,
+) -> Alignment {
     let m = b.len();
     let rotated: Vec<S> = (0..m).map(|j| b[(j + shift) % m]).collect();
-    let (total, path) = linear_path(a, &rotated, penalty);
+    let (total, path) = linear_path(a, &rotated, penalty, table);
     Alignment {
         cost: total / (a.len() + m) as f64,
         shift,
@@ -161,10 +168,18 @@ fn alignment_for<S: Sample>(a: &[S], b: &[S], shift: usize, penalty: f64) -> Ali
 
 /// Linear DTW with its optimal path (each cell costing its sample cost plus `penalty`), ties
 /// broken towards the diagonal step, then the step that advances in `a`, so the path is
-/// deterministic.
-pub(crate) fn linear_path<S: Sample>(a: &[S], b: &[S], penalty: f64) -> (f64, Vec<(u32, u32)>) {
+/// deterministic. `table` is scratch space (every cell is written before it is read).
+pub(crate) fn linear_path<S: Sample>(
+    a: &[S],
+    b: &[S],
+    penalty: f64,
+    table: &mut Vec<f64>,
+) -> (f64, Vec<(u32, u32)>) {
     let (n, m) = (a.len(), b.len());
-    let mut table = vec![0.0; n * m];
+    if table.len() < n * m {
+        table.resize(n * m, 0.0);
+    }
+    let table = &mut table[..n * m];
     // The cell to the left is carried in a register: read back from the table, the chain of
     // dependent min/add steps would also wait on store-to-load forwarding every cell.
     let mut left = 0.0;
