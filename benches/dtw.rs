@@ -1,10 +1,10 @@
 //! Cyclic DTW with its path at growing sizes, fast (divide and conquer) against every shift,
-//! plain and with the pipeline's default step penalty.
+//! plain and with the pipeline's default step penalty; and the mean over 780 varied pairs.
 
 use contourmaps::dtw::{align_cyclic_brute_force, CyclicDtw};
 use contourmaps::pipeline::DEFAULT_STEP_PENALTY;
 use contourmaps::{curvature, io, resample};
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::path::Path;
 
 fn signal(class: &str, number: usize, points: usize) -> Vec<f64> {
@@ -45,5 +45,32 @@ fn bench_dtw(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_dtw);
+/// Every pair of the first 40 MPEG-7 outlines (classes round-robin, as `examples/scale.rs`
+/// takes them) at 256 points with the pipeline's step penalty: 780 alignments per iteration,
+/// so criterion's time divided by 780 is the mean time of one pair over varied shapes.
+fn bench_dtw_pairs(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
+    let files = io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
+    let signals: Vec<Vec<f64>> = files[..40]
+        .iter()
+        .map(|p| io::read_polyline(p).expect("mpeg7 outline"))
+        .map(|c| curvature(&resample(&c, 256), 0.01))
+        .collect();
+    let mut group = c.benchmark_group("cyclic_dtw_780_pairs");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(780));
+    let mut dtw = CyclicDtw::new().with_step_penalty(DEFAULT_STEP_PENALTY);
+    group.bench_function("256", |bench| {
+        bench.iter(|| {
+            for (i, a) in signals.iter().enumerate() {
+                for b in &signals[i + 1..] {
+                    dtw.align(a, b);
+                }
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_dtw, bench_dtw_pairs);
 criterion_main!(benches);

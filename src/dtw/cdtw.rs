@@ -42,7 +42,7 @@ fn min(a: f64, b: f64) -> f64 {
 /// carried along the row (four adds and one min on the critical path instead of four of
 /// each); every value is the same, bit for bit, as the plain loop's.
 #[inline(always)]
-fn fill_run<S: Sample>(
+pub(super) fn fill_run<S: Sample>(
     ai: S,
     diag: &[f64],
     up: &[f64],

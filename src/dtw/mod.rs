@@ -22,6 +22,7 @@ mod brute;
 mod cdtw;
 
 pub use brute::{align_cyclic_brute_force, align_cyclic_brute_force_penalized};
+use cdtw::fill_run;
 pub use cdtw::CyclicDtw;
 
 use crate::ContourMap;
@@ -180,8 +181,6 @@ pub(crate) fn linear_path<S: Sample>(
         table.resize(n * m, 0.0);
     }
     let table = &mut table[..n * m];
-    // The cell to the left is carried in a register: read back from the table, the chain of
-    // dependent min/add steps would also wait on store-to-load forwarding every cell.
     let mut left = 0.0;
     for (j, &bj) in b.iter().enumerate() {
         left += a[0].cost(bj) + penalty;
@@ -190,13 +189,18 @@ pub(crate) fn linear_path<S: Sample>(
     for i in 1..n {
         let (done, rest) = table.split_at_mut(i * m);
         let (above, row) = (&done[(i - 1) * m..], &mut rest[..m]);
-        left = above[0] + (a[i].cost(b[0]) + penalty);
-        row[0] = left;
-        for j in 1..m {
-            let best = above[j - 1].min(above[j]).min(left);
-            left = best + (a[i].cost(b[j]) + penalty);
-            row[j] = left;
-        }
+        row[0] = above[0] + (a[i].cost(b[0]) + penalty);
+        // The same recurrence as the rotation search's, with the same exact split of its
+        // min/add chain.
+        fill_run(
+            a[i],
+            &above[..m - 1],
+            &above[1..],
+            &b[1..],
+            penalty,
+            row[0],
+            &mut row[1..],
+        );
     }
     let mut path = Vec::with_capacity(n + m);
     let (mut i, mut j) = (n - 1, m - 1);
