@@ -66,6 +66,12 @@ pub(crate) struct IpmOptions {
     /// Factorise M sparsely when that pays ([`SparseNormal::worth_it`]); false always
     /// factorises it dense (for tests comparing the two).
     pub allow_sparse: bool,
+    /// Most memory the dense normal equations may take (M in f64 and in f32: 12 bytes an
+    /// entry); a larger LP fails with advice to use a sparse graph instead of failing to
+    /// allocate. The default, 16 GB, is about 36,500 variables, the complete graph of 270
+    /// shapes, where every interior-point iteration would factorise for 2–4 minutes on 2 cores
+    /// (0.3 s in f32 and 0.6 s in f64 at 4,950 variables, growing as the cube).
+    pub dense_limit_bytes: f64,
 }
 
 impl Default for IpmOptions {
@@ -75,6 +81,7 @@ impl Default for IpmOptions {
             max_iterations: 100,
             correctors: 2,
             allow_sparse: true,
+            dense_limit_bytes: 16e9,
         }
     }
 }
@@ -245,7 +252,10 @@ fn weighted_norm(r: &[f64], x: &[f64]) -> f64 {
 }
 
 impl Normal {
-    fn new(lp: &Scaled, allow_sparse: bool) -> Self {
+    /// # Errors
+    /// [`Error::Lp`] when M is dense and its two copies (f64 and f32) would need more than
+    /// `dense_limit` bytes.
+    fn new(lp: &Scaled, allow_sparse: bool, dense_limit: f64) -> Result<Self> {
         let (nv, m) = (lp.w.len(), lp.rows.len());
         let par = Par::rayon(rayon::current_num_threads().max(1));
         let sparse = if allow_sparse {
@@ -254,9 +264,19 @@ impl Normal {
             None
         };
         let dense = if sparse.is_some() { 0 } else { nv };
+        let bytes = (dense * dense) as f64 * 12.0;
+        if bytes > dense_limit {
+            return Err(Error::Lp(format!(
+                "the LP has {nv} variables (one per pair of shapes with a map) and its dense \
+                 normal equations would need {:.1} GB, over the {:.0} GB this solver allows; \
+                 match fewer pairs with --neighbors K (e.g. 20)",
+                bytes / 1e9,
+                dense_limit / 1e9
+            )));
+        }
         let req = llt::factor::cholesky_in_place_scratch::<f64>(dense, par, Default::default())
             .or(llt::solve::solve_in_place_scratch::<f64>(dense, 1, par));
-        Normal {
+        Ok(Normal {
             l64: Mat::zeros(dense, dense),
             l32: Mat::zeros(dense, dense),
             scale: vec![0.0; nv],
@@ -273,7 +293,7 @@ impl Normal {
             singles: 0,
             doubles: 0,
             cg_iterations: 0,
-        }
+        })
     }
 
     /// Factorises M = AᵀDA + diag: in f32 (of the Jacobi-scaled M, assembled directly in f32)
@@ -751,7 +771,7 @@ pub(crate) fn solve(
         rhs: vec![0.0; nv],
     };
     start(&lp, &mut k);
-    let mut normal = Normal::new(&lp, options.allow_sparse);
+    let mut normal = Normal::new(&lp, options.allow_sparse, options.dense_limit_bytes)?;
     let total = (nv + m) as f64;
     let mut previous_gap = f64::INFINITY;
     for iteration in 0..options.max_iterations {
@@ -1021,6 +1041,24 @@ mod tests {
             .iter()
             .zip(&two.x)
             .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
+    fn a_dense_lp_past_the_memory_limit_fails_with_advice() {
+        // 300 variables: M in f64 and f32 takes 300² · 12 = 1.08 MB.
+        let (w, rows) = ring(60, 5, 1);
+        let options = IpmOptions {
+            dense_limit_bytes: 1e6,
+            ..IpmOptions::default()
+        };
+        let message = solve(&w, &rows, &options).unwrap_err().to_string();
+        assert!(message.contains("300 variables"), "{message}");
+        assert!(message.contains("--neighbors"), "{message}");
+        let options = IpmOptions {
+            dense_limit_bytes: 1.1e6,
+            ..IpmOptions::default()
+        };
+        assert!(solve(&w, &rows, &options).is_ok());
     }
 
     #[test]
