@@ -1,7 +1,7 @@
 //! The O(N · M²) cyclic DTW: a linear DTW per rotation. Kept as the oracle that the fast
 //! algorithm is tested against.
 
-use super::{alignment_for, best_rotation, Alignment, Sample};
+use super::{alignment_for, first_cheapest, Alignment, Sample};
 
 /// Cyclic DTW by trying every rotation of `b` (a rotation is abandoned once a whole row of
 /// its table costs at least the best total so far, which changes no result).
@@ -26,7 +26,7 @@ pub fn align_cyclic_brute_force_penalized<S: Sample>(a: &[S], b: &[S], penalty: 
             best = best.min(total);
         }
     }
-    alignment_for(a, b, best_rotation(&costs), penalty, &mut Vec::new())
+    alignment_for(a, b, first_cheapest(&costs), penalty, &mut Vec::new())
 }
 
 /// Two reusable rows of the DTW table, so a rotation allocates nothing.

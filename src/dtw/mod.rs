@@ -112,8 +112,8 @@ impl Alignment {
 /// # Complexity
 /// O(N · M · log M) time at worst by divide and conquer over rotations, with ranges of
 /// rotations that a lower bound rules out dropped unsearched ([`CyclicDtw::best_rotation`]),
-/// plus one O(N · M) linear DTW to trace the winner's path. [`align_cyclic_brute_force`] gives the same
-/// cost in O(N · M²) and serves as the test oracle.
+/// plus one O(N · M) linear DTW to trace the winner's path. [`align_cyclic_brute_force`] gives
+/// the same cost in O(N · M²) and serves as the test oracle.
 ///
 /// # Examples
 /// ```
@@ -138,7 +138,7 @@ impl CyclicDtw {
 }
 
 /// The first rotation of least cost.
-fn best_rotation(costs: &[f64]) -> usize {
+fn first_cheapest(costs: &[f64]) -> usize {
     let mut best = 0;
     for (s, &c) in costs.iter().enumerate() {
         if c < costs[best] {
