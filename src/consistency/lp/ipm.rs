@@ -29,15 +29,25 @@
 //! memory traffic) and the f32 factor only preconditions conjugate gradients run in f64 against
 //! the exact M (from the rows, O(rows) per product). When the f32 factor breaks down or CG
 //! needs more than [`MAX_CG`] steps, M is factorised in f64 from then on. At n = 100 (4,950
-//! edges) about two thirds of the iterations run in f32.
+//! edges) about two thirds of the iterations run in f32, the rest with the partial factor
+//! below.
+//!
+//! Late in the iteration the row weights spread over many orders of magnitude and M is
+//! dominated by the few rows near activity (about one per variable: the optimum is a vertex).
+//! Then the sparse f64 factor of those rows' part of M, with the other rows' weight moved onto
+//! the diagonal, preconditions the same conjugate gradients ([`Normal::factor_partial`]); at
+//! n = 100 it replaces every f64 factorisation and a few f32 ones, and a solve takes 5–8 s
+//! instead of 8–14 s.
 //!
 //! Sparse map graphs (`--neighbors`) give an M whose Cholesky factor stays sparse; then M is
 //! assembled on its fixed pattern and factorised by faer's supernodal sparse Cholesky in f64
 //! instead ([`SparseNormal`]).
 //!
-//! Everything but the factorisation and the triangular solves runs sequentially in a fixed
-//! order, and faer's Cholesky partitions its work without splitting any dot product across
-//! threads, so the result is bitwise the same for any rayon thread count.
+//! Everything but the factorisations runs sequentially in a fixed order, the triangular solves
+//! included (faer's parallel solve of one right-hand side splits its sums across threads: at
+//! 630 variables it changed the last bits between one and two threads), and faer's Cholesky
+//! partitions its work without splitting any dot product across threads, so the result is
+//! bitwise the same for any rayon thread count.
 
 // The iteration updates up to eight parallel arrays per index; indexed loops say that more
 // plainly than nested zips.
@@ -66,6 +76,10 @@ pub(crate) struct IpmOptions {
     /// Factorise M sparsely when that pays ([`SparseNormal::worth_it`]); false always
     /// factorises it dense (for tests comparing the two).
     pub allow_sparse: bool,
+    /// Late in the iteration, precondition with the sparse factor of M's dominant rows
+    /// ([`Normal::factor_partial`]) when it pays; false always uses dense factors (for tests
+    /// comparing the two).
+    pub allow_partial: bool,
     /// Most memory the dense normal equations may take (M in f64 and in f32: 12 bytes an
     /// entry); a larger LP fails with advice to use a sparse graph instead of failing to
     /// allocate. The default, 16 GB, is about 36,500 variables, the complete graph of 270
@@ -81,6 +95,7 @@ impl Default for IpmOptions {
             max_iterations: 100,
             correctors: 2,
             allow_sparse: true,
+            allow_partial: true,
             dense_limit_bytes: 16e9,
         }
     }
@@ -100,6 +115,9 @@ pub(crate) struct IpmSolution {
     /// Whether M was factorised sparsely.
     #[allow(dead_code)]
     pub sparse: bool,
+    /// Iterations preconditioned by the partial factor of M's dominant rows.
+    #[allow(dead_code)]
+    pub partials: usize,
 }
 
 /// The scaled LP, with its rows' edges sorted increasingly.
@@ -209,6 +227,9 @@ enum Factor {
     /// `l32` holds the f32 Cholesky factor of the Jacobi-scaled M, and `l64` still holds M:
     /// preconditioned conjugate gradients in f64.
     Single,
+    /// `partial` holds the sparse f64 factor of M's dominant rows: preconditioned conjugate
+    /// gradients in f64.
+    Partial,
 }
 
 /// The normal matrix, its factor, and the buffers of solving with it.
@@ -226,6 +247,15 @@ struct Normal {
     /// Whether f32 factors are still worth trying (cleared once PCG fails to converge: M only
     /// gets worse conditioned as the iteration proceeds).
     try_single: bool,
+    /// The sparse factor of the dominant rows' part of M ([`Normal::factor_partial`]), and
+    /// whether it is still worth trying (cleared once PCG with it fails).
+    partial: Option<SparseNormal>,
+    try_partial: bool,
+    /// The dominant rows, their weights, and the diagonal that makes the partial matrix's
+    /// diagonal M's.
+    kept_rows: Vec<[u32; 3]>,
+    kept_d: Vec<f64>,
+    kept_diag: Vec<f64>,
     par: Par,
     mem: MemBuffer,
     /// PCG and refinement buffers.
@@ -236,12 +266,16 @@ struct Normal {
     rows: Vec<f64>,
     /// Statistics: f32 and f64 factorisations, PCG iterations.
     pub singles: usize,
+    pub partials: usize,
     pub doubles: usize,
     pub cg_iterations: usize,
 }
 
 /// Most PCG iterations before falling back to an f64 factorisation.
 const MAX_CG: usize = 12;
+/// The same with the partial factor, whose iterations cost a sparse solve instead of two dense
+/// triangular ones.
+const MAX_CG_PARTIAL: usize = 50;
 /// Newton systems are solved until the x-weighted residual is this fraction of μ.
 const RESIDUAL_OVER_MU: f64 = 1e-4;
 
@@ -255,7 +289,8 @@ impl Normal {
     /// # Errors
     /// [`Error::Lp`] when M is dense and its two copies (f64 and f32) would need more than
     /// `dense_limit` bytes.
-    fn new(lp: &Scaled, allow_sparse: bool, dense_limit: f64) -> Result<Self> {
+    fn new(lp: &Scaled, options: &IpmOptions) -> Result<Self> {
+        let (allow_sparse, dense_limit) = (options.allow_sparse, options.dense_limit_bytes);
         let (nv, m) = (lp.w.len(), lp.rows.len());
         let par = Par::rayon(rayon::current_num_threads().max(1));
         let sparse = if allow_sparse {
@@ -281,6 +316,11 @@ impl Normal {
             l32: Mat::zeros(dense, dense),
             scale: vec![0.0; nv],
             try_single: sparse.is_none(),
+            try_partial: sparse.is_none() && options.allow_partial,
+            partial: None,
+            kept_rows: Vec::new(),
+            kept_d: Vec::new(),
+            kept_diag: Vec::new(),
             sparse,
             mode: Factor::Double,
             par,
@@ -291,6 +331,7 @@ impl Normal {
             z32: vec![0.0; nv],
             rows: vec![0.0; m],
             singles: 0,
+            partials: 0,
             doubles: 0,
             cg_iterations: 0,
         })
@@ -303,6 +344,11 @@ impl Normal {
     /// near the optimum, where `M` is very ill-conditioned; refinement or PCG against the true
     /// `M` repairs the rest.
     fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
+        if self.try_partial && self.factor_partial(lp, d, diag) {
+            self.mode = Factor::Partial;
+            self.partials += 1;
+            return Ok(());
+        }
         if self.try_single {
             if self.factor_single(lp, d, diag) {
                 self.mode = Factor::Single;
@@ -312,6 +358,56 @@ impl Normal {
             self.try_single = false;
         }
         self.factor_double(lp, d, diag)
+    }
+
+    /// Factorises the part of M that the dominant rows make: late in the iteration the row
+    /// weights d = y/s spread over many orders of magnitude, M is too ill-conditioned for an
+    /// f32 factor, and it is dominated by the few rows near activity (about one per variable
+    /// at the optimum, which is a vertex). Rows whose weight is at least
+    /// [`PARTIAL_ROW_SHARE`] of the diagonal of one of their edges are kept; the others' weight
+    /// moves onto the diagonal, so the partial matrix has M's diagonal and differs from M only
+    /// by small couplings that PCG corrects. Measured at n = 100 (4,950 variables, 161,700
+    /// rows), late in the iteration: about 5,000 rows hold more than 10⁻⁴ of an edge's
+    /// diagonal, and their factor fills 16% of a dense triangle. False when more than
+    /// [`PARTIAL_MAX_ROWS_PER_VARIABLE`] rows per variable stay (early on, nearly all), or the
+    /// factor would fill in more than [`PARTIAL_MAX_FILL`] or breaks down.
+    fn factor_partial(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
+        let nv = diag.len();
+        self.kept_diag.clear();
+        self.kept_diag.extend_from_slice(diag);
+        for (&d, r) in d.iter().zip(&lp.rows) {
+            for &e in r {
+                self.kept_diag[e as usize] += d;
+            }
+        }
+        self.kept_rows.clear();
+        self.kept_d.clear();
+        for (&d, r) in d.iter().zip(&lp.rows) {
+            if r.iter()
+                .any(|&e| d >= PARTIAL_ROW_SHARE * self.kept_diag[e as usize])
+            {
+                self.kept_rows.push(*r);
+                self.kept_d.push(d);
+            }
+        }
+        if self.kept_rows.len() > PARTIAL_MAX_ROWS_PER_VARIABLE * nv {
+            return false;
+        }
+        for (&d, r) in self.kept_d.iter().zip(&self.kept_rows) {
+            for &e in r {
+                self.kept_diag[e as usize] -= d;
+            }
+        }
+        let Some(mut partial) =
+            SparseNormal::build(nv, &self.kept_rows, PARTIAL_MAX_FILL, self.par)
+        else {
+            return false;
+        };
+        let ok = partial
+            .factor(&self.kept_rows, &self.kept_d, &self.kept_diag, self.par)
+            .is_ok();
+        self.partial = Some(partial);
+        ok
     }
 
     /// Assembles S M S in f32 (unit diagonal; off-diagonal entries d_γ s_a s_b, one term each
@@ -361,7 +457,7 @@ impl Normal {
     /// Assembles M in f64 (lower triangle) and factorises it in place.
     fn factor_double(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
         if let Some(sparse) = &mut self.sparse {
-            sparse.factor(lp, d, diag, self.par)?;
+            sparse.factor(&lp.rows, d, diag, self.par)?;
             self.mode = Factor::Double;
             self.doubles += 1;
             return Ok(());
@@ -416,7 +512,7 @@ impl Normal {
     /// v ← L⁻ᵀ L⁻¹ v with the f64 factor.
     fn solve_double(&mut self, v: &mut [f64]) {
         if let Some(sparse) = &mut self.sparse {
-            sparse.solve(v, self.par);
+            sparse.solve(v, Par::Seq);
             return;
         }
         let n = v.len();
@@ -424,7 +520,7 @@ impl Normal {
             self.l64.as_ref(),
             Conj::No,
             MatMut::from_column_major_slice_mut(v, n, 1),
-            self.par,
+            Par::Seq,
             MemStack::new(&mut self.mem),
         );
     }
@@ -433,6 +529,15 @@ impl Normal {
     /// a unit maximum before rounding to f32 (and back after), so tiny residuals late in CG
     /// neither underflow nor lose digits.
     fn precondition(&mut self, v: &[f64], out: &mut [f64]) {
+        if self.mode == Factor::Partial {
+            out.copy_from_slice(v);
+            let partial = self
+                .partial
+                .as_mut()
+                .expect("partial factor in Partial mode");
+            partial.solve(out, Par::Seq);
+            return;
+        }
         let n = v.len();
         let size = v
             .iter()
@@ -449,7 +554,7 @@ impl Normal {
             self.l32.as_ref(),
             Conj::No,
             MatMut::from_column_major_slice_mut(&mut self.z32, n, 1),
-            self.par,
+            Par::Seq,
             MemStack::new(&mut self.mem),
         );
         for i in 0..n {
@@ -474,12 +579,19 @@ impl Normal {
         target: f64,
         v: &mut [f64],
     ) -> Result<()> {
-        if self.mode == Factor::Single {
-            if self.pcg(lp, d, diag, rhs, x, target, v) {
-                return Ok(());
+        match self.mode {
+            Factor::Single | Factor::Partial => {
+                if self.pcg(lp, d, diag, rhs, x, target, v) {
+                    return Ok(());
+                }
+                // A failed f32 factor only gets worse as M's conditioning does; the partial
+                // matrix gets better as fewer rows stay near activity, so it is tried again.
+                if self.mode == Factor::Single {
+                    self.try_single = false;
+                }
+                self.factor_double(lp, d, diag)?;
             }
-            self.try_single = false;
-            self.factor_double(lp, d, diag)?;
+            Factor::Double => {}
         }
         v.copy_from_slice(rhs);
         self.solve_double(v);
@@ -525,7 +637,12 @@ impl Normal {
             self.precondition(&r, &mut q);
             p.copy_from_slice(&q);
             let mut rz = dot(&r, &q);
-            for _ in 0..MAX_CG {
+            let most = if self.mode == Factor::Partial {
+                MAX_CG_PARTIAL
+            } else {
+                MAX_CG
+            };
+            for _ in 0..most {
                 self.cg_iterations += 1;
                 self.mul(lp, d, diag, &p, &mut q);
                 let alpha = rz / dot(&p, &q);
@@ -556,6 +673,17 @@ impl Normal {
         converged
     }
 }
+
+/// A row joins the partial matrix of [`Normal::factor_partial`] when its weight is at least
+/// this share of the diagonal of one of its edges. Larger shares keep fewer rows but make a
+/// weaker preconditioner; on the 4th LP of the n = 100 scale run (24 iterations), partial and
+/// dense f64 iterations were 13 and 9 at 10⁻³, 12 and 7 at 10⁻⁴, 10 and 3 at 10⁻⁵, 10 and 0 at
+/// 10⁻⁶ and 10⁻⁷, the last with the fewest CG steps.
+const PARTIAL_ROW_SHARE: f64 = 1e-7;
+/// The partial matrix is tried only while it keeps at most this many rows per variable.
+const PARTIAL_MAX_ROWS_PER_VARIABLE: usize = 4;
+/// Most fill of the partial matrix's factor, as a share of a dense lower triangle.
+const PARTIAL_MAX_FILL: f64 = 0.4;
 
 /// Fewest variables for which a sparse factorisation of M is considered: below, the dense one
 /// takes milliseconds anyway.
@@ -596,8 +724,15 @@ impl SparseNormal {
         if nv < SPARSE_MIN_VARIABLES {
             return None;
         }
+        Self::build(nv, &lp.rows, SPARSE_MAX_FILL, par)
+    }
+
+    /// The sparse structure of AᵀDA + diag for these rows over `nv` variables, when M has at
+    /// most [`SPARSE_MAX_DENSITY`] of a dense triangle's entries and its factor at most
+    /// `max_fill`.
+    fn build(nv: usize, rows: &[[u32; 3]], max_fill: f64, par: Par) -> Option<SparseNormal> {
         let mut below: Vec<Vec<usize>> = (0..nv).map(|e| vec![e]).collect();
-        for &[a, b, c] in &lp.rows {
+        for &[a, b, c] in rows {
             let (a, b, c) = (a as usize, b as usize, c as usize);
             below[a].push(b);
             below[a].push(c);
@@ -624,7 +759,7 @@ impl SparseNormal {
             Default::default(),
         )
         .ok()?;
-        if symbolic.len_val() as f64 > SPARSE_MAX_FILL * dense_lower {
+        if symbolic.len_val() as f64 > max_fill * dense_lower {
             return None;
         }
         let position = |row: usize, col: usize| {
@@ -632,8 +767,7 @@ impl SparseNormal {
             col_ptr[col] + column.binary_search(&row).expect("entry of the pattern")
         };
         let diagonal = (0..nv).map(|e| position(e, e)).collect();
-        let couplings = lp
-            .rows
+        let couplings = rows
             .iter()
             .map(|r| {
                 let [a, b, c] = r.map(|e| e as usize);
@@ -657,12 +791,12 @@ impl SparseNormal {
 
     /// Assembles M from the row weights `d` and the diagonal `diag`, and factorises it, with
     /// the dense path's safeguard for pivots that round-off drives to zero.
-    fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64], par: Par) -> Result<()> {
+    fn factor(&mut self, rows: &[[u32; 3]], d: &[f64], diag: &[f64], par: Par) -> Result<()> {
         self.values.fill(0.0);
         for (e, &g) in diag.iter().enumerate() {
             self.values[self.diagonal[e]] = g;
         }
-        for ((&d, r), coupling) in d.iter().zip(&lp.rows).zip(&self.couplings) {
+        for ((&d, r), coupling) in d.iter().zip(rows).zip(&self.couplings) {
             for &e in r {
                 self.values[self.diagonal[e as usize]] += d;
             }
@@ -726,6 +860,7 @@ pub(crate) fn solve(
             y: Vec::new(),
             iterations: 0,
             sparse: false,
+            partials: 0,
         });
     }
     let w_scale = weights.iter().copied().fold(0.0, f64::max);
@@ -771,7 +906,7 @@ pub(crate) fn solve(
         rhs: vec![0.0; nv],
     };
     start(&lp, &mut k);
-    let mut normal = Normal::new(&lp, options.allow_sparse, options.dense_limit_bytes)?;
+    let mut normal = Normal::new(&lp, options)?;
     let total = (nv + m) as f64;
     let mut previous_gap = f64::INFINITY;
     for iteration in 0..options.max_iterations {
@@ -802,6 +937,7 @@ pub(crate) fn solve(
                 y: k.y.iter().map(|y| y * w_scale).collect(),
                 iterations: iteration,
                 sparse: normal.sparse.is_some(),
+                partials: normal.partials,
             });
         }
         // Normal matrix.
@@ -1036,6 +1172,82 @@ mod tests {
         };
         let (one, two) = (run(1), run(2));
         assert!(one.sparse);
+        assert!(one
+            .x
+            .iter()
+            .zip(&two.x)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    /// Every triangle of a complete graph of `n` shapes, with pseudo-random C_γ: the dense
+    /// LP of a complete collection. Returns (weights, rows).
+    fn complete(n: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let edge = |i: usize, j: usize| i * n + j;
+        let mut rows = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                for k in j + 1..n {
+                    rows.push(([edge(i, j), edge(j, k), edge(i, k)], 0.01 + next()));
+                }
+            }
+        }
+        let mut sums = vec![0.0; n * n];
+        for (r, c) in &rows {
+            for &e in r {
+                sums[e] += c;
+            }
+        }
+        let used: Vec<usize> = (0..n * n).filter(|&e| sums[e] > 0.0).collect();
+        let mut index = vec![0; n * n];
+        for (v, &e) in used.iter().enumerate() {
+            index[e] = v;
+        }
+        let rows = rows
+            .into_iter()
+            .map(|(r, c)| (r.map(|e| index[e]), c))
+            .collect();
+        (used.iter().map(|&e| 1.0 / sums[e]).collect(), rows)
+    }
+
+    #[test]
+    fn partial_preconditioning_reaches_the_dense_optimum() {
+        let (w, rows) = complete(40, 5);
+        let with = solve(&w, &rows, &IpmOptions::default()).unwrap();
+        let dense_options = IpmOptions {
+            allow_partial: false,
+            ..IpmOptions::default()
+        };
+        let without = solve(&w, &rows, &dense_options).unwrap();
+        assert!(with.partials > 0 && without.partials == 0);
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(&with.x), objective(&without.x));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        let max_c = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+        for (r, c) in &rows {
+            let lhs: f64 = r.iter().map(|&e| with.x[e]).sum();
+            assert!(lhs >= c - 1e-7 * max_c, "row {r:?}: {lhs} < {c}");
+        }
+    }
+
+    #[test]
+    fn partial_preconditioning_gives_the_same_bits_on_one_or_two_threads() {
+        let (w, rows) = complete(36, 9);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| solve(&w, &rows, &IpmOptions::default()).unwrap())
+        };
+        let (one, two) = (run(1), run(2));
+        assert!(one.partials > 0);
         assert!(one
             .x
             .iter()
