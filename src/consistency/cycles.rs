@@ -34,17 +34,45 @@ pub fn cycle_error(maps: &MapCollection, metrics: &[Metric], cycle: &[usize]) ->
 
 /// C_γ for the triangle {i, j, k}: the largest cycle error over its six directed 3-cycles
 /// (discrete maps are not exact inverses, so both orientations count).
+///
+/// The same values, bit for bit, as [`cycle_error`] of each cycle, without its per-cycle
+/// allocation and generic walk: this runs n³/6 · 6 · N times per round.
 pub fn triangle_cost(maps: &MapCollection, metrics: &[Metric], [i, j, k]: [usize; 3]) -> f64 {
+    let map = |a: usize, b: usize| {
+        maps.get(a, b)
+            .expect("every map of a triangle exists")
+            .image()
+    };
+    let (ij, jk, ki) = (map(i, j), map(j, k), map(k, i));
+    let (ik, kj, ji) = (map(i, k), map(k, j), map(j, i));
     [
-        [i, j, k],
-        [j, k, i],
-        [k, i, j],
-        [i, k, j],
-        [k, j, i],
-        [j, i, k],
+        (i, [ij, jk, ki]),
+        (j, [jk, ki, ij]),
+        (k, [ki, ij, jk]),
+        (i, [ik, kj, ji]),
+        (k, [kj, ji, ik]),
+        (j, [ji, ik, kj]),
     ]
     .iter()
-    .map(|cycle| cycle_error(maps, metrics, cycle))
+    .map(|&(start, [first, second, third])| {
+        let back = |p: usize| third[second[first[p] as usize] as usize];
+        let points = first.len();
+        let total: f64 = match &metrics[start] {
+            Metric::Uniform { len } => {
+                let len_f = *len as f64;
+                (0..points)
+                    .map(|p| {
+                        let d = (p as u32).abs_diff(back(p)) as usize;
+                        d.min(len - d) as f64 / len_f
+                    })
+                    .sum()
+            }
+            metric => (0..points)
+                .map(|p| metric.distance(p as u32, back(p)))
+                .sum(),
+        };
+        total / points as f64
+    })
     .fold(0.0, f64::max)
 }
 
@@ -98,6 +126,47 @@ pub fn mean_cost(triangles: &[TriangleCost]) -> f64 {
 mod tests {
     use super::*;
     use crate::ContourMap;
+
+    #[test]
+    fn triangle_cost_is_the_largest_cycle_error_bit_for_bit() {
+        // Pseudo-random maps between shapes of different sizes, one with an arc-length metric.
+        let sizes = [7usize, 9, 12];
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move |m: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m as u64) as u32
+        };
+        let mut maps = MapCollection::new(sizes.to_vec());
+        for a in 0..3 {
+            for b in (0..3).filter(|&b| b != a) {
+                let image = (0..sizes[a]).map(|_| next(sizes[b])).collect();
+                maps.insert(a, b, ContourMap::new(image)).unwrap();
+            }
+        }
+        let arc = Metric::ArcLength {
+            position: (0..12).map(|p| (p * p) as f64).collect(),
+            perimeter: 150.0,
+        };
+        let metrics = vec![Metric::Uniform { len: 7 }, Metric::Uniform { len: 9 }, arc];
+        let expected = [
+            [0, 1, 2],
+            [1, 2, 0],
+            [2, 0, 1],
+            [0, 2, 1],
+            [2, 1, 0],
+            [1, 0, 2],
+        ]
+        .iter()
+        .map(|c| cycle_error(&maps, &metrics, c))
+        .fold(0.0, f64::max);
+        assert!(expected > 0.0);
+        assert_eq!(
+            triangle_cost(&maps, &metrics, [0, 1, 2]).to_bits(),
+            expected.to_bits()
+        );
+    }
 
     #[test]
     fn a_shifted_map_shows_in_every_cycle_through_it() {
