@@ -248,7 +248,8 @@ struct Normal {
     /// gets worse conditioned as the iteration proceeds).
     try_single: bool,
     /// The sparse factor of the dominant rows' part of M ([`Normal::factor_partial`]), and
-    /// whether it is still worth trying (cleared once PCG with it fails).
+    /// whether it is tried (every iteration, unless M itself is factorised sparsely or
+    /// [`IpmOptions::allow_partial`] is off: it only gets better as the iteration converges).
     partial: Option<SparseNormal>,
     try_partial: bool,
     /// The dominant rows, their weights, and the diagonal that makes the partial matrix's
@@ -337,8 +338,10 @@ impl Normal {
         })
     }
 
-    /// Factorises M = AᵀDA + diag: in f32 (of the Jacobi-scaled M, assembled directly in f32)
-    /// while that is accurate enough for PCG to converge quickly, else in f64. Pivots that
+    /// Factorises M = AᵀDA + diag, or what preconditions it: the partial matrix of its
+    /// dominant rows once there are few enough ([`Normal::factor_partial`]); else M in f32 (of
+    /// the Jacobi-scaled M, assembled directly in f32) while that is accurate enough for PCG to
+    /// converge quickly; else M in f64. Pivots that
     /// round-off drives to (near) zero are replaced by a huge value, which sets that
     /// component of the solution to about zero — the usual safeguard of interior-point codes
     /// near the optimum, where `M` is very ill-conditioned; refinement or PCG against the true
@@ -527,7 +530,8 @@ impl Normal {
 
     /// out = S (L₃₂ L₃₂ᵀ)⁻¹ S v: the preconditioner of [`Factor::Single`] mode. S v is scaled to
     /// a unit maximum before rounding to f32 (and back after), so tiny residuals late in CG
-    /// neither underflow nor lose digits.
+    /// neither underflow nor lose digits. In [`Factor::Partial`] mode: the partial matrix's
+    /// inverse applied to v.
     fn precondition(&mut self, v: &[f64], out: &mut [f64]) {
         if self.mode == Factor::Partial {
             out.copy_from_slice(v);
@@ -567,7 +571,9 @@ impl Normal {
     /// error well below μ does not slow the iteration. In f64 mode: the factor's solution plus
     /// up to two refinement steps. In f32 mode: PCG from v = 0; when it has not converged
     /// after [`MAX_CG`] steps, M is factorised in f64 after all (and f32 is not tried again in
-    /// this solve of the LP, since M only gets worse conditioned).
+    /// this solve of the LP, since M only gets worse conditioned). In partial mode the same
+    /// with up to [`MAX_CG_PARTIAL`] steps, and the partial matrix is tried again next
+    /// iteration.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
