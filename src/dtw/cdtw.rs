@@ -155,7 +155,8 @@ impl CyclicDtw {
 
     /// The first rotation of least cost and that cost: the divide and conquer of
     /// [`CyclicDtw::rotation_costs`], branch and bound. Before a range of rotations is split,
-    /// [`CyclicDtw::lower_bound`] bounds all of its costs from below; a range whose bound
+    /// the cheapest path through its band that may start at any of its rotations and end at any
+    /// of them bounds all of their costs from below; a range whose bound
     /// exceeds the best cost found so far cannot hold the answer and is dropped whole, and of
     /// two halves the one with the lower bound is searched first. A rotation as cheap as the
     /// answer is never dropped (its bound is at most its cost), so the result is exactly the
