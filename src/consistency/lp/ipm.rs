@@ -1117,17 +1117,22 @@ fn direction(
 mod tests {
     use super::*;
 
-    /// A band of shapes around a ring, each joined to the next `width`: edges {i, i + d},
-    /// triangles {i, i + a, i + b} for 0 < a < b ≤ width, with pseudo-random C_γ; the kind of
-    /// local map graph a K-nearest-neighbour collection gives. Returns (weights, rows).
-    fn ring(n: usize, width: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
+    /// Pseudo-random numbers in [0, 1) (xorshift64), reproducible from `seed`.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let mut next = move || {
+        move || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    /// A band of shapes around a ring, each joined to the next `width`: edges {i, i + d},
+    /// triangles {i, i + a, i + b} for 0 < a < b ≤ width, with pseudo-random C_γ; the kind of
+    /// local map graph a K-nearest-neighbour collection gives. Returns (weights, rows).
+    fn ring(n: usize, width: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
+        let mut next = uniform(seed);
         let edge = |i: usize, d: usize| i * width + d - 1;
         let mut rows = Vec::new();
         for i in 0..n {
@@ -1188,13 +1193,7 @@ mod tests {
     /// Every triangle of a complete graph of `n` shapes, with pseudo-random C_γ: the dense
     /// LP of a complete collection. Returns (weights, rows).
     fn complete(n: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
-        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(seed);
         let edge = |i: usize, j: usize| i * n + j;
         let mut rows = Vec::new();
         for i in 0..n {
