@@ -1128,6 +1128,19 @@ mod tests {
         }
     }
 
+    /// The default solve on a pool of `threads` threads.
+    fn on_threads(threads: usize, w: &[f64], rows: &[([usize; 3], f64)]) -> IpmSolution {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| solve(w, rows, &IpmOptions::default()).unwrap())
+    }
+
+    fn same_bits(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
     /// A band of shapes around a ring, each joined to the next `width`: edges {i, i + d},
     /// triangles {i, i + a, i + b} for 0 < a < b ≤ width, with pseudo-random C_γ; the kind of
     /// local map graph a K-nearest-neighbour collection gives. Returns (weights, rows).
@@ -1174,20 +1187,9 @@ mod tests {
     #[test]
     fn sparse_factorisation_gives_the_same_bits_on_one_or_two_threads() {
         let (w, rows) = ring(250, 5, 3);
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| solve(&w, &rows, &IpmOptions::default()).unwrap())
-        };
-        let (one, two) = (run(1), run(2));
+        let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
         assert!(one.sparse);
-        assert!(one
-            .x
-            .iter()
-            .zip(&two.x)
-            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(same_bits(&one.x, &two.x));
     }
 
     /// Every triangle of a complete graph of `n` shapes, with pseudo-random C_γ: the dense
@@ -1244,20 +1246,9 @@ mod tests {
     #[test]
     fn partial_preconditioning_gives_the_same_bits_on_one_or_two_threads() {
         let (w, rows) = complete(36, 9);
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| solve(&w, &rows, &IpmOptions::default()).unwrap())
-        };
-        let (one, two) = (run(1), run(2));
+        let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
         assert!(one.partials > 0);
-        assert!(one
-            .x
-            .iter()
-            .zip(&two.x)
-            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(same_bits(&one.x, &two.x));
     }
 
     #[test]
