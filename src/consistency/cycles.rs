@@ -57,20 +57,10 @@ pub fn triangle_cost(maps: &MapCollection, metrics: &[Metric], [i, j, k]: [usize
     .map(|&(start, [first, second, third])| {
         let back = |p: usize| third[second[first[p] as usize] as usize];
         let points = first.len();
-        let total: f64 = match &metrics[start] {
-            Metric::Uniform { len } => {
-                let len_f = *len as f64;
-                (0..points)
-                    .map(|p| {
-                        let d = (p as u32).abs_diff(back(p)) as usize;
-                        d.min(len - d) as f64 / len_f
-                    })
-                    .sum()
-            }
-            metric => (0..points)
-                .map(|p| metric.distance(p as u32, back(p)))
-                .sum(),
-        };
+        let metric = &metrics[start];
+        let total: f64 = (0..points)
+            .map(|p| metric.distance(p as u32, back(p)))
+            .sum();
         total / points as f64
     })
     .fold(0.0, f64::max)
