@@ -24,13 +24,19 @@
 //! round-off stalls the gap within ten times that, so the objective agrees with the true
 //! optimum to about that tolerance (measured: 1e-11 against Clarabel on DTW instances).
 //!
-//! Mixed precision: while the iterate is far from the optimum, M is well conditioned once
-//! scaled to a unit diagonal, so it is factorised in f32 (twice the flop rate of f64, half the
-//! memory traffic) and the f32 factor only preconditions conjugate gradients run in f64 against
-//! the exact M (from the rows, O(rows) per product). When the f32 factor breaks down or CG
-//! needs more than [`MAX_CG`] steps, M is factorised in f64 from then on. At n = 100 (4,950
-//! edges) about two thirds of the iterations run in f32, the rest with the partial factor
-//! below.
+//! No factor at first: in the first iterations the row weights are nearly uniform, and M
+//! scaled to a unit diagonal is close to (n − 2)·I plus the adjacency of the edges' line
+//! graph, whose eigenvalues (3n − 6, 2n − 6, n − 4) give a condition number of about 3. So
+//! conjugate gradients in f64 preconditioned by M's diagonal alone solve it in tens of steps of
+//! one pass over the rows each, against nv³/3 flops for a factorisation. They run while an
+//! iteration needs fewer steps than half a factorisation's time ([`ROW_PASS_FLOPS`]); at
+//! n = 100 that is the first 7 of ~24 iterations.
+//!
+//! Mixed precision next: while the iterate is still far from the optimum, M is well
+//! conditioned once scaled to a unit diagonal, so it is factorised in f32 (twice the flop rate
+//! of f64, half the memory traffic) and the f32 factor only preconditions conjugate gradients
+//! run in f64 against the exact M (from the rows, O(rows) per product). When the f32 factor
+//! breaks down or CG needs more than [`MAX_CG`] steps, M is factorised in f64 from then on.
 //!
 //! Late in the iteration the row weights spread over many orders of magnitude and M is
 //! dominated by the few rows near activity (about one per variable: the optimum is a vertex).
@@ -80,6 +86,10 @@ pub(crate) struct IpmOptions {
     /// ([`Normal::factor_partial`]) when it pays; false always uses dense factors (for tests
     /// comparing the two).
     pub allow_partial: bool,
+    /// Early in the iteration, solve the dense normal equations by conjugate gradients
+    /// preconditioned by their diagonal, without factorising, while that is cheaper
+    /// ([`Normal::factor`]); false always factorises (for tests comparing the two).
+    pub allow_jacobi: bool,
     /// Most memory the dense normal equations may take (M in f64 and in f32: 12 bytes an
     /// entry); a larger LP fails with advice to use a sparse graph instead of failing to
     /// allocate. The default, 16 GB, is about 36,500 variables, the complete graph of 270
@@ -96,6 +106,7 @@ impl Default for IpmOptions {
             correctors: 2,
             allow_sparse: true,
             allow_partial: true,
+            allow_jacobi: true,
             dense_limit_bytes: 16e9,
         }
     }
@@ -118,6 +129,9 @@ pub(crate) struct IpmSolution {
     /// Iterations preconditioned by the partial factor of M's dominant rows.
     #[allow(dead_code)]
     pub partials: usize,
+    /// Iterations preconditioned by M's diagonal alone.
+    #[allow(dead_code)]
+    pub jacobis: usize,
 }
 
 /// The scaled LP, with its rows' edges sorted increasingly.
@@ -230,6 +244,9 @@ enum Factor {
     /// `partial` holds the sparse f64 factor of M's dominant rows: preconditioned conjugate
     /// gradients in f64.
     Partial,
+    /// No factor: conjugate gradients in f64 preconditioned by M's diagonal (`scale` holds
+    /// diag(M)^(-1/2)).
+    Jacobi,
 }
 
 /// The normal matrix, its factor, and the buffers of solving with it.
@@ -244,6 +261,12 @@ struct Normal {
     /// `l32` stay empty and every iteration factorises in f64).
     sparse: Option<SparseNormal>,
     mode: Factor,
+    /// Whether the diagonal preconditioner is still tried (cleared once an iteration's
+    /// solves need more than half of [`Normal::jacobi_budget`] steps), the steps one
+    /// factorisation costs, and the PCG count when this iteration's matrix was formed.
+    try_jacobi: bool,
+    jacobi_budget: usize,
+    cg_at_factor: usize,
     /// Whether f32 factors are still worth trying (cleared once PCG fails to converge: M only
     /// gets worse conditioned as the iteration proceeds).
     try_single: bool,
@@ -265,7 +288,9 @@ struct Normal {
     q: Vec<f64>,
     z32: Vec<f32>,
     rows: Vec<f64>,
-    /// Statistics: f32 and f64 factorisations, PCG iterations.
+    /// Statistics: diagonal preconditioners, f32, partial and f64 factorisations, PCG
+    /// iterations.
+    pub jacobis: usize,
     pub singles: usize,
     pub partials: usize,
     pub doubles: usize,
@@ -277,6 +302,16 @@ const MAX_CG: usize = 12;
 /// The same with the partial factor, whose iterations cost a sparse solve instead of two dense
 /// triangular ones.
 const MAX_CG_PARTIAL: usize = 50;
+/// The time of one PCG step (a pass over the rows: M times a vector) in flops of the blocked
+/// f32 Cholesky, per row. Measured at n = 100 (4,950 variables, 161,700 rows, 2 cores): a step
+/// takes 0.7 ms and a factorisation 0.27 s, about 390 steps, which is nv³/3 / (650 · rows).
+/// The ratio only decides when the diagonal preconditioner is abandoned, so it changes the
+/// time, never the optimum.
+const ROW_PASS_FLOPS: f64 = 650.0;
+/// The diagonal preconditioner is tried only when a solve may take at least this many steps
+/// (half a factorisation's worth): below, as for n ≤ 40 complete collections, factorising is
+/// cheap anyway.
+const MIN_JACOBI_STEPS: usize = 20;
 /// Newton systems are solved until the x-weighted residual is this fraction of μ.
 const RESIDUAL_OVER_MU: f64 = 1e-4;
 
@@ -310,6 +345,13 @@ impl Normal {
                 dense_limit / 1e9
             )));
         }
+        // A dense f32 factorisation takes nv³/3 flops; a PCG step one pass over the rows.
+        let jacobi_budget = if dense > 0 {
+            let flops = (dense as f64).powi(3) / 3.0;
+            (flops / (m as f64 * ROW_PASS_FLOPS)) as usize
+        } else {
+            0
+        };
         let req = llt::factor::cholesky_in_place_scratch::<f64>(dense, par, Default::default())
             .or(llt::solve::solve_in_place_scratch::<f64>(dense, 1, par));
         Ok(Normal {
@@ -324,6 +366,9 @@ impl Normal {
             kept_diag: Vec::new(),
             sparse,
             mode: Factor::Double,
+            try_jacobi: options.allow_jacobi && jacobi_budget / 2 >= MIN_JACOBI_STEPS,
+            jacobi_budget,
+            cg_at_factor: 0,
             par,
             mem: MemBuffer::new(req),
             r: vec![0.0; nv],
@@ -332,21 +377,37 @@ impl Normal {
             z32: vec![0.0; nv],
             rows: vec![0.0; m],
             singles: 0,
+            jacobis: 0,
             partials: 0,
             doubles: 0,
             cg_iterations: 0,
         })
     }
 
-    /// Factorises M = AᵀDA + diag, or what preconditions it: the partial matrix of its
-    /// dominant rows once there are few enough ([`Normal::factor_partial`]); else M in f32 (of
-    /// the Jacobi-scaled M, assembled directly in f32) while that is accurate enough for PCG to
-    /// converge quickly; else M in f64. Pivots that
+    /// Factorises M = AᵀDA + diag, or what preconditions it: only its diagonal while PCG
+    /// with it stays cheaper than factorising (an iteration that needed more than half of
+    /// [`Normal::jacobi_budget`] steps ends that phase, since M only gets worse conditioned);
+    /// then the partial matrix of its dominant rows once there are few enough
+    /// ([`Normal::factor_partial`]); else M in f32 (of the Jacobi-scaled M, assembled directly
+    /// in f32) while that is accurate enough for PCG to converge quickly; else M in f64. Pivots
+    /// that
     /// round-off drives to (near) zero are replaced by a huge value, which sets that
     /// component of the solution to about zero — the usual safeguard of interior-point codes
     /// near the optimum, where `M` is very ill-conditioned; refinement or PCG against the true
     /// `M` repairs the rest.
     fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
+        if self.mode == Factor::Jacobi
+            && self.cg_iterations - self.cg_at_factor > self.jacobi_budget / 2
+        {
+            self.try_jacobi = false;
+        }
+        self.cg_at_factor = self.cg_iterations;
+        if self.try_jacobi {
+            self.unit_diagonal_scale(lp, d, diag);
+            self.mode = Factor::Jacobi;
+            self.jacobis += 1;
+            return Ok(());
+        }
         if self.try_partial && self.factor_partial(lp, d, diag) {
             self.mode = Factor::Partial;
             self.partials += 1;
@@ -413,10 +474,8 @@ impl Normal {
         ok
     }
 
-    /// Assembles S M S in f32 (unit diagonal; off-diagonal entries d_γ s_a s_b, one term each
-    /// for a complete graph) and factorises it; false when a pivot breaks down.
-    fn factor_single(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
-        let nv = diag.len();
+    /// Sets `scale` to S = diag(M)^(-1/2).
+    fn unit_diagonal_scale(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) {
         self.scale.copy_from_slice(diag);
         for (&d, r) in d.iter().zip(&lp.rows) {
             for &e in r {
@@ -426,6 +485,13 @@ impl Normal {
         for v in &mut self.scale {
             *v = 1.0 / v.sqrt();
         }
+    }
+
+    /// Assembles S M S in f32 (unit diagonal; off-diagonal entries d_γ s_a s_b, one term each
+    /// for a complete graph) and factorises it; false when a pivot breaks down.
+    fn factor_single(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
+        let nv = diag.len();
+        self.unit_diagonal_scale(lp, d, diag);
         for j in 0..nv {
             let col = self.l32.col_as_slice_mut(j);
             col[j..].fill(0.0);
@@ -531,8 +597,14 @@ impl Normal {
     /// out = S (L₃₂ L₃₂ᵀ)⁻¹ S v: the preconditioner of [`Factor::Single`] mode. S v is scaled to
     /// a unit maximum before rounding to f32 (and back after), so tiny residuals late in CG
     /// neither underflow nor lose digits. In [`Factor::Partial`] mode: the partial matrix's
-    /// inverse applied to v.
+    /// inverse applied to v. In [`Factor::Jacobi`] mode: S² v.
     fn precondition(&mut self, v: &[f64], out: &mut [f64]) {
+        if self.mode == Factor::Jacobi {
+            for i in 0..v.len() {
+                out[i] = v[i] * self.scale[i] * self.scale[i];
+            }
+            return;
+        }
         if self.mode == Factor::Partial {
             out.copy_from_slice(v);
             let partial = self
@@ -586,6 +658,16 @@ impl Normal {
         v: &mut [f64],
     ) -> Result<()> {
         match self.mode {
+            Factor::Jacobi => {
+                if self.pcg(lp, d, diag, rhs, x, target, v) {
+                    return Ok(());
+                }
+                // Too ill-conditioned for the diagonal, and only getting worse: factorise this
+                // iteration's M, and the next ones'.
+                self.try_jacobi = false;
+                self.factor(lp, d, diag)?;
+                return self.solve(lp, d, diag, rhs, x, target, v);
+            }
             Factor::Single | Factor::Partial => {
                 if self.pcg(lp, d, diag, rhs, x, target, v) {
                     return Ok(());
@@ -643,10 +725,10 @@ impl Normal {
             self.precondition(&r, &mut q);
             p.copy_from_slice(&q);
             let mut rz = dot(&r, &q);
-            let most = if self.mode == Factor::Partial {
-                MAX_CG_PARTIAL
-            } else {
-                MAX_CG
+            let most = match self.mode {
+                Factor::Partial => MAX_CG_PARTIAL,
+                Factor::Jacobi => self.jacobi_budget / 2,
+                _ => MAX_CG,
             };
             for _ in 0..most {
                 self.cg_iterations += 1;
@@ -867,6 +949,7 @@ pub(crate) fn solve(
             iterations: 0,
             sparse: false,
             partials: 0,
+            jacobis: 0,
         });
     }
     let w_scale = weights.iter().copied().fold(0.0, f64::max);
@@ -944,6 +1027,7 @@ pub(crate) fn solve(
                 iterations: iteration,
                 sparse: normal.sparse.is_some(),
                 partials: normal.partials,
+                jacobis: normal.jacobis,
             });
         }
         // Normal matrix.
@@ -1248,6 +1332,35 @@ mod tests {
         let (w, rows) = complete(36, 9);
         let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
         assert!(one.partials > 0);
+        assert!(same_bits(&one.x, &two.x));
+    }
+
+    #[test]
+    fn diagonal_preconditioning_reaches_the_factorised_optimum() {
+        // 1,225 variables and 19,600 rows: a solve may take 24 Jacobi steps.
+        let (w, rows) = complete(50, 2);
+        let with = solve(&w, &rows, &IpmOptions::default()).unwrap();
+        let factorised = IpmOptions {
+            allow_jacobi: false,
+            ..IpmOptions::default()
+        };
+        let without = solve(&w, &rows, &factorised).unwrap();
+        assert!(with.jacobis > 0 && without.jacobis == 0);
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(&with.x), objective(&without.x));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        let max_c = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+        for (r, c) in &rows {
+            let lhs: f64 = r.iter().map(|&e| with.x[e]).sum();
+            assert!(lhs >= c - 1e-7 * max_c, "row {r:?}: {lhs} < {c}");
+        }
+    }
+
+    #[test]
+    fn diagonal_then_factorised_iterations_give_the_same_bits_on_one_or_two_threads() {
+        let (w, rows) = complete(50, 4);
+        let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
+        assert!(one.jacobis > 0 && one.jacobis < one.iterations);
         assert!(same_bits(&one.x, &two.x));
     }
 
