@@ -13,9 +13,9 @@
 //! the full LP, with the same objective.
 //!
 //! The default backend, [`LpSolver::Native`], is a dedicated interior-point method (`ipm.rs`
-//! beside this file) whose work per iteration is one Cholesky factorisation of an
-//! edges × edges matrix plus O(rows) passes: the rows' count barely matters, so all rows are
-//! solved at once. The general backends go through good_lp.
+//! beside this file) whose work per iteration is at most one Cholesky factorisation of an
+//! edges × edges matrix plus O(rows) passes (the first iterations need none): the rows' count
+//! barely matters, so all rows are solved at once. The general backends go through good_lp.
 
 mod ipm;
 

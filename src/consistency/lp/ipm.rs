@@ -12,9 +12,9 @@
 //!
 //! a symmetric positive definite matrix of the size of the edge set. `M` is assembled by
 //! scattering each row's 3 × 3 outer product (O(rows), never touching `A` as a matrix), and
-//! factorised once per iteration with faer's blocked, parallel Cholesky; the predictor, the
-//! corrector and the refinement steps all reuse that factor, so one iteration costs one
-//! factorisation (about nv³/3 flops) plus a few O(rows + nv²) passes.
+//! factorised at most once per iteration with faer's blocked, parallel Cholesky; the
+//! predictor, the corrector and the refinement steps all reuse that factor, so one iteration
+//! costs at most one factorisation (about nv³/3 flops) plus a few O(rows + nv²) passes.
 //!
 //! The method is Mehrotra's predictor–corrector with up to two of Gondzio's centrality
 //! correctors and separate primal and dual step lengths, started from a point that is primal
@@ -120,7 +120,7 @@ pub(crate) struct IpmSolution {
     /// Row duals y at the optimum (in the problem's own units).
     #[allow(dead_code)]
     pub y: Vec<f64>,
-    /// Interior-point iterations (one Cholesky factorisation each).
+    /// Interior-point iterations (at most one Cholesky factorisation each).
     #[allow(dead_code)]
     pub iterations: usize,
     /// Whether M was factorised sparsely.
@@ -389,12 +389,11 @@ impl Normal {
     /// [`Normal::jacobi_budget`] steps ends that phase, since M only gets worse conditioned);
     /// then the partial matrix of its dominant rows once there are few enough
     /// ([`Normal::factor_partial`]); else M in f32 (of the Jacobi-scaled M, assembled directly
-    /// in f32) while that is accurate enough for PCG to converge quickly; else M in f64. Pivots
-    /// that
-    /// round-off drives to (near) zero are replaced by a huge value, which sets that
-    /// component of the solution to about zero — the usual safeguard of interior-point codes
-    /// near the optimum, where `M` is very ill-conditioned; refinement or PCG against the true
-    /// `M` repairs the rest.
+    /// in f32) while that is accurate enough for PCG to converge quickly; else M in f64.
+    /// Pivots that round-off drives to (near) zero are replaced by a huge value, which sets
+    /// that component of the solution to about zero — the usual safeguard of interior-point
+    /// codes near the optimum, where `M` is very ill-conditioned; refinement or PCG against
+    /// the true `M` repairs the rest.
     fn factor(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> Result<()> {
         if self.mode == Factor::Jacobi
             && self.cg_iterations - self.cg_at_factor > self.jacobi_budget / 2
@@ -645,7 +644,9 @@ impl Normal {
     /// after [`MAX_CG`] steps, M is factorised in f64 after all (and f32 is not tried again in
     /// this solve of the LP, since M only gets worse conditioned). In partial mode the same
     /// with up to [`MAX_CG_PARTIAL`] steps, and the partial matrix is tried again next
-    /// iteration.
+    /// iteration. In Jacobi mode PCG with the diagonal; when it has not converged, this
+    /// iteration's M is factorised as [`Normal::factor`] would without the diagonal phase,
+    /// which is over.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
@@ -702,7 +703,8 @@ impl Normal {
     }
 
     /// Preconditioned conjugate gradients from v = 0; true when the x-weighted residual
-    /// reached `target` within [`MAX_CG`] steps.
+    /// reached `target` within the mode's step limit ([`MAX_CG`], [`MAX_CG_PARTIAL`], or half
+    /// of [`Normal::jacobi_budget`]).
     #[allow(clippy::too_many_arguments)]
     fn pcg(
         &mut self,
