@@ -238,8 +238,8 @@ fn norm_inf(a: &[f64]) -> f64 {
 enum Factor {
     /// `l64` holds the f64 Cholesky factor of M: solve plus iterative refinement.
     Double,
-    /// `l32` holds the f32 Cholesky factor of the Jacobi-scaled M, and `l64` still holds M:
-    /// preconditioned conjugate gradients in f64.
+    /// `l32` holds the f32 Cholesky factor of the Jacobi-scaled M: preconditioned conjugate
+    /// gradients in f64.
     Single,
     /// `partial` holds the sparse f64 factor of M's dominant rows: preconditioned conjugate
     /// gradients in f64.
@@ -252,6 +252,8 @@ enum Factor {
 /// The normal matrix, its factor, and the buffers of solving with it.
 struct Normal {
     /// Lower triangle of `M`, then (in [`Factor::Double`] mode) its Cholesky factor in place.
+    /// Allocated when first needed, as is `l32`: at n = 100 the f64 factor never is, and
+    /// it would take 196 MB (3.2 GB at n = 200).
     l64: Mat<f64>,
     /// The f32 Cholesky factor of S M S, S = diag(M)^(-1/2), in [`Factor::Single`] mode.
     l32: Mat<f32>,
@@ -355,8 +357,8 @@ impl Normal {
         let req = llt::factor::cholesky_in_place_scratch::<f64>(dense, par, Default::default())
             .or(llt::solve::solve_in_place_scratch::<f64>(dense, 1, par));
         Ok(Normal {
-            l64: Mat::zeros(dense, dense),
-            l32: Mat::zeros(dense, dense),
+            l64: Mat::new(),
+            l32: Mat::new(),
             scale: vec![0.0; nv],
             try_single: sparse.is_none(),
             try_partial: sparse.is_none() && options.allow_partial,
@@ -491,6 +493,9 @@ impl Normal {
     fn factor_single(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
         let nv = diag.len();
         self.unit_diagonal_scale(lp, d, diag);
+        if self.l32.nrows() != nv {
+            self.l32 = Mat::zeros(nv, nv);
+        }
         for j in 0..nv {
             let col = self.l32.col_as_slice_mut(j);
             col[j..].fill(0.0);
@@ -531,6 +536,9 @@ impl Normal {
             return Ok(());
         }
         let nv = diag.len();
+        if self.l64.nrows() != nv {
+            self.l64 = Mat::zeros(nv, nv);
+        }
         for j in 0..nv {
             let col = self.l64.col_as_slice_mut(j);
             col[j..].fill(0.0);
