@@ -311,7 +311,7 @@ const MAX_CG_PARTIAL: usize = 50;
 /// time, never the optimum.
 const ROW_PASS_FLOPS: f64 = 650.0;
 /// The diagonal preconditioner is tried only when a solve may take at least this many steps
-/// (half a factorisation's worth): below, as for n ≤ 40 complete collections, factorising is
+/// (half a factorisation's worth): below, as for complete collections of n ≤ 45, factorising is
 /// cheap anyway.
 const MIN_JACOBI_STEPS: usize = 20;
 /// Newton systems are solved until the x-weighted residual is this fraction of μ.
