@@ -307,8 +307,8 @@ const MAX_CG_PARTIAL: usize = 50;
 /// The time of one PCG step (a pass over the rows: M times a vector) in flops of the blocked
 /// f32 Cholesky, per row. Measured at n = 100 (4,950 variables, 161,700 rows, 2 cores): a step
 /// takes 0.7 ms and a factorisation 0.27 s, about 390 steps, which is nv³/3 / (650 · rows).
-/// The ratio only decides when the diagonal preconditioner is abandoned, so it changes the
-/// time, never the optimum.
+/// The ratio only decides when the diagonal preconditioner is abandoned: it changes the time
+/// and the solution's last digits (within the tolerance), never the objective.
 const ROW_PASS_FLOPS: f64 = 650.0;
 /// The diagonal preconditioner is tried only when a solve may take at least this many steps
 /// (half a factorisation's worth): below, as for complete collections of n ≤ 45, factorising is
