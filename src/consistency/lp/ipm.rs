@@ -152,6 +152,17 @@ impl Scaled {
         }
     }
 
+    /// out = diag(M) = diag + Σ_rows d_γ over each edge's rows, summed from `diag` in row
+    /// order (the f32, partial and Jacobi paths all scale by it).
+    fn m_diagonal(&self, d: &[f64], diag: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(diag);
+        for (&d, r) in d.iter().zip(&self.rows) {
+            for &e in r {
+                out[e as usize] += d;
+            }
+        }
+    }
+
     /// out = Aᵀ u (each row's value scattered onto its three edges, in row order).
     fn mul_t(&self, u: &[f64], out: &mut [f64]) {
         out.fill(0.0);
@@ -438,13 +449,8 @@ impl Normal {
     /// factor would fill in more than [`PARTIAL_MAX_FILL`] or breaks down.
     fn factor_partial(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) -> bool {
         let nv = diag.len();
-        self.kept_diag.clear();
-        self.kept_diag.extend_from_slice(diag);
-        for (&d, r) in d.iter().zip(&lp.rows) {
-            for &e in r {
-                self.kept_diag[e as usize] += d;
-            }
-        }
+        self.kept_diag.resize(nv, 0.0);
+        lp.m_diagonal(d, diag, &mut self.kept_diag);
         self.kept_rows.clear();
         self.kept_d.clear();
         for (&d, r) in d.iter().zip(&lp.rows) {
@@ -477,12 +483,7 @@ impl Normal {
 
     /// Sets `scale` to S = diag(M)^(-1/2).
     fn unit_diagonal_scale(&mut self, lp: &Scaled, d: &[f64], diag: &[f64]) {
-        self.scale.copy_from_slice(diag);
-        for (&d, r) in d.iter().zip(&lp.rows) {
-            for &e in r {
-                self.scale[e as usize] += d;
-            }
-        }
+        lp.m_diagonal(d, diag, &mut self.scale);
         for v in &mut self.scale {
             *v = 1.0 / v.sqrt();
         }
@@ -1317,6 +1318,24 @@ mod tests {
         (used.iter().map(|&e| 1.0 / sums[e]).collect(), rows)
     }
 
+    /// `with` has `without`'s objective within 1e-8 relative and satisfies every row within
+    /// 1e-7 × max C_γ.
+    fn assert_same_optimum(
+        w: &[f64],
+        rows: &[([usize; 3], f64)],
+        with: &IpmSolution,
+        without: &IpmSolution,
+    ) {
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(&with.x), objective(&without.x));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        let max_c = rows.iter().map(|r| r.1).fold(0.0, f64::max);
+        for (r, c) in rows {
+            let lhs: f64 = r.iter().map(|&e| with.x[e]).sum();
+            assert!(lhs >= c - 1e-7 * max_c, "row {r:?}: {lhs} < {c}");
+        }
+    }
+
     #[test]
     fn partial_preconditioning_reaches_the_dense_optimum() {
         let (w, rows) = complete(40, 5);
@@ -1327,14 +1346,7 @@ mod tests {
         };
         let without = solve(&w, &rows, &dense_options).unwrap();
         assert!(with.partials > 0 && without.partials == 0);
-        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
-        let (a, b) = (objective(&with.x), objective(&without.x));
-        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
-        let max_c = rows.iter().map(|r| r.1).fold(0.0, f64::max);
-        for (r, c) in &rows {
-            let lhs: f64 = r.iter().map(|&e| with.x[e]).sum();
-            assert!(lhs >= c - 1e-7 * max_c, "row {r:?}: {lhs} < {c}");
-        }
+        assert_same_optimum(&w, &rows, &with, &without);
     }
 
     #[test]
@@ -1356,14 +1368,7 @@ mod tests {
         };
         let without = solve(&w, &rows, &factorised).unwrap();
         assert!(with.jacobis > 0 && without.jacobis == 0);
-        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
-        let (a, b) = (objective(&with.x), objective(&without.x));
-        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
-        let max_c = rows.iter().map(|r| r.1).fold(0.0, f64::max);
-        for (r, c) in &rows {
-            let lhs: f64 = r.iter().map(|&e| with.x[e]).sum();
-            assert!(lhs >= c - 1e-7 * max_c, "row {r:?}: {lhs} < {c}");
-        }
+        assert_same_optimum(&w, &rows, &with, &without);
     }
 
     #[test]
