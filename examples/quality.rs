@@ -3,8 +3,10 @@
 //! configuration, where its errors are and what the LP does with them (docs/quality.md).
 //!
 //! ```text
-//! cargo run --release --example quality -- [--points 256] [--out DIR] COLLECTION...
+//! cargo run --release --example quality -- [--points 256] [--out DIR] [--only NAME,...] COLLECTION...
 //! ```
+//!
+//! `--only` runs only the named configurations (as the tables spell them).
 //!
 //! Each COLLECTION is a folder with labels and/or landmarks (`data/airplanes`, `data/morph`,
 //! or the warped MPEG-7 sets of `examples/make_warped.rs`). Prints two markdown tables and
@@ -222,20 +224,33 @@ fn main() {
     let mut points = 256;
     let mut out = PathBuf::from("quality");
     let mut folders = Vec::new();
+    let mut only: Option<Vec<String>> = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--points" => points = it.next().and_then(|v| v.parse().ok()).expect("--points N"),
             "--out" => out = PathBuf::from(it.next().expect("--out DIR")),
+            "--only" => {
+                only = Some(
+                    it.next()
+                        .expect("--only NAME,NAME")
+                        .split(',')
+                        .map(str::to_string)
+                        .collect::<Vec<_>>(),
+                )
+            }
             _ => folders.push(PathBuf::from(a)),
         }
     }
     assert!(
         !folders.is_empty(),
-        "usage: quality [--points N] [--out DIR] COLLECTION..."
+        "usage: quality [--points N] [--out DIR] [--only NAME,...] COLLECTION..."
     );
     std::fs::create_dir_all(&out).expect("output folder");
-    let configs = configurations(points);
+    let configs: Vec<_> = configurations(points)
+        .into_iter()
+        .filter(|(name, _)| only.as_ref().is_none_or(|o| o.iter().any(|n| n == name)))
+        .collect();
     let mut table = String::from(
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,label_error_initial,label_error_final,consistency_initial,\
@@ -274,7 +289,7 @@ fn main() {
             }
             let landmarks = result.accuracy[0].iter().any(|a| a.landmark.is_some());
             let row = Row::of(&result, landmarks);
-            if c == 0 {
+            if *config == "paper" {
                 let a = analyse(&result, landmarks);
                 let t = a.triangles;
                 let shown = |v: f64, digits: usize| {
