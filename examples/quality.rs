@@ -251,6 +251,15 @@ fn main() {
         .into_iter()
         .filter(|(name, _)| only.as_ref().is_none_or(|o| o.iter().any(|n| n == name)))
         .collect();
+    assert!(
+        !configs.is_empty(),
+        "--only names none of: {}",
+        configurations(points)
+            .iter()
+            .map(|(name, _)| *name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let mut table = String::from(
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,label_error_initial,label_error_final,consistency_initial,\
