@@ -247,19 +247,17 @@ fn main() {
         "usage: quality [--points N] [--out DIR] [--only NAME,...] COLLECTION..."
     );
     std::fs::create_dir_all(&out).expect("output folder");
-    let configs: Vec<_> = configurations(points)
+    let all = configurations(points);
+    let names = all
+        .iter()
+        .map(|(name, _)| *name)
+        .collect::<Vec<_>>()
+        .join(", ");
+    let configs: Vec<_> = all
         .into_iter()
         .filter(|(name, _)| only.as_ref().is_none_or(|o| o.iter().any(|n| n == name)))
         .collect();
-    assert!(
-        !configs.is_empty(),
-        "--only names none of: {}",
-        configurations(points)
-            .iter()
-            .map(|(name, _)| *name)
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    assert!(!configs.is_empty(), "--only names none of: {names}");
     let mut table = String::from(
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,label_error_initial,label_error_final,consistency_initial,\
