@@ -219,6 +219,27 @@ fn below(values: &[f64], limit: f64) -> f64 {
     values.iter().filter(|&&e| e < limit).count() as f64 / values.len().max(1) as f64
 }
 
+/// The part of the mean error that the wrong maps (error ≥ `limit`) contribute: their errors'
+/// sum over the number of all maps.
+fn wrong_part(values: &[f64], limit: f64) -> f64 {
+    values
+        .iter()
+        .filter(|&&e| e >= limit)
+        .fold(0.0, |sum, e| sum + e)
+        / values.len().max(1) as f64
+}
+
+/// The mean error of the right maps (error < `limit`) alone.
+fn right_mean(values: &[f64], limit: f64) -> f64 {
+    mean(
+        &values
+            .iter()
+            .copied()
+            .filter(|&e| e < limit)
+            .collect::<Vec<_>>(),
+    )
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut points = 256;
@@ -260,7 +281,8 @@ fn main() {
     assert!(!configs.is_empty(), "--only names none of: {names}");
     let mut table = String::from(
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
-         below_0_05_final,label_error_initial,label_error_final,consistency_initial,\
+         below_0_05_final,wrong_part_initial,wrong_part_final,right_mean_initial,\
+         right_mean_final,label_error_initial,label_error_final,consistency_initial,\
          consistency_final,seconds\n",
     );
     let mut analysis_csv = String::from(
@@ -336,12 +358,16 @@ fn main() {
             }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
                 below(&row.errors_initial, 0.05),
                 below(&row.errors_final, 0.05),
+                wrong_part(&row.errors_initial, 0.05),
+                wrong_part(&row.errors_final, 0.05),
+                right_mean(&row.errors_initial, 0.05),
+                right_mean(&row.errors_final, 0.05),
                 mean(&row.labels_initial),
                 mean(&row.labels_final),
                 row.consistency.0,
@@ -354,8 +380,8 @@ fn main() {
         }
     }
     println!();
-    println!("| configuration | error, DTW maps → final (mean over collections) | maps < 0.05 | label error | collections made worse | seconds |");
-    println!("|---|---|---|---|---|---|");
+    println!("| configuration | error, DTW maps → final (mean over collections) | part of it from maps ≥ 0.05 | mean error of maps < 0.05 | maps < 0.05 | label error | collections made worse | seconds |");
+    println!("|---|---|---|---|---|---|---|---|");
     for ((config, _), rows) in configs.iter().zip(&per_config) {
         let m = |f: &dyn Fn(&Row) -> f64| mean(&rows.iter().map(f).collect::<Vec<_>>());
         let worse = rows
@@ -363,9 +389,13 @@ fn main() {
             .filter(|r| mean(&r.errors_final) > 1.02 * mean(&r.errors_initial) + 1e-4)
             .count();
         println!(
-            "| {config} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} |",
+            "| {config} | {:.4} → {:.4} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} |",
             m(&|r| mean(&r.errors_initial)),
             m(&|r| mean(&r.errors_final)),
+            m(&|r| wrong_part(&r.errors_initial, 0.05)),
+            m(&|r| wrong_part(&r.errors_final, 0.05)),
+            m(&|r| right_mean(&r.errors_initial, 0.05)),
+            m(&|r| right_mean(&r.errors_final, 0.05)),
             100.0 * m(&|r| below(&r.errors_initial, 0.05)),
             100.0 * m(&|r| below(&r.errors_final, 0.05)),
             m(&|r| mean(&r.labels_initial)),

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --example scale -- [--points 256] [--sizes 20,50,100] [--max-iter 10]
-//!     [--neighbors 20] [--dense-up-to 100]
+//!     [--neighbors 20] [--dense-up-to 100] [--export-lp DIR]
 //! cargo run --release --features highs --example scale -- --lp-solver highs --sizes 100
 //! ```
 //!
@@ -11,12 +11,19 @@
 //! second, …), so every subset mixes classes as a real collection would. Sizes above
 //! `--dense-up-to` match each shape with its `--neighbors` nearest only (a sparse map graph);
 //! the others match every pair.
+//!
+//! `--export-lp DIR` also writes every round's LP as `DIR/nN-round-K.mps` (free MPS), solves
+//! each once more, timed on its own, and writes the optima and those seconds to
+//! `DIR/nN-objectives.csv`: to solve with another LP solver and compare, e.g.
+//! `highs --model_file DIR/n100-round-0.mps --solver ipm`.
 
-use contourmaps::consistency::lp::{LpOptions, LpSolver};
-use contourmaps::consistency::ImproveOptions;
+use contourmaps::consistency::lp::{solve_problem2, write_mps, LpOptions, LpSolver};
+use contourmaps::consistency::{ImproveOptions, Iteration};
 use contourmaps::io::outline_collection;
 use contourmaps::pipeline::{run, NoProgress, RunOptions};
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Peak resident memory of this process so far, in MiB (Linux; 0 elsewhere).
@@ -57,6 +64,7 @@ fn main() {
     let neighbors: usize = flag("--neighbors").map_or(20, |v| v.parse().expect("--neighbors K"));
     let dense_up_to: usize =
         flag("--dense-up-to").map_or(100, |v| v.parse().expect("--dense-up-to N"));
+    let export = flag("--export-lp").map(PathBuf::from);
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/mpeg7");
     let files = contourmaps::io::interleaved_class_files(&root, "csv")
         .unwrap_or_else(|e| panic!("{}", e.full_message()));
@@ -87,6 +95,10 @@ fn main() {
                 it.consistency, it.lp.objective, it.maps_changed
             );
         }
+        if let Some(dir) = &export {
+            export_lps(dir, n, &result.improvement.iterations, &options.improve)
+                .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        }
         let first = &result.improvement.iterations[0].lp;
         println!(
             "| {n} | {points} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.2} | {:.0} |",
@@ -104,4 +116,33 @@ fn main() {
             peak_memory_mib()
         );
     }
+}
+
+/// Writes each round's LP and its optimum (see the module doc).
+fn export_lps(
+    dir: &Path,
+    n: usize,
+    iterations: &[Iteration],
+    improve: &ImproveOptions,
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut objectives = String::from("round,rows,variables,objective,seconds\n");
+    for (k, it) in iterations.iter().enumerate() {
+        let triangles = improve.lp_triangles(&it.triangles);
+        let mut out = BufWriter::new(File::create(dir.join(format!("n{n}-round-{k}.mps")))?);
+        write_mps(n, &triangles, &mut out)?;
+        out.flush()?;
+        let start = Instant::now();
+        let again = solve_problem2(n, &triangles, &improve.lp).expect("the LP solves again");
+        let seconds = start.elapsed().as_secs_f64();
+        assert_eq!(
+            again.objective, it.lp.objective,
+            "round {k}: a second solve differs"
+        );
+        objectives += &format!(
+            "{k},{},{},{},{seconds:.3}\n",
+            it.lp.constraints, it.lp.variables, it.lp.objective
+        );
+    }
+    std::fs::write(dir.join(format!("n{n}-objectives.csv")), objectives)
 }

@@ -9,7 +9,7 @@ use contourmaps::features::Features;
 use contourmaps::interop::{read_maps, read_points_folder};
 use contourmaps::io::{load_collection, Collection, LoadOptions};
 use contourmaps::output::{
-    write_compare, write_eval, write_matching, write_run, SkippedShape, Staging,
+    write_compare, write_eval, write_lps, write_matching, write_run, SkippedShape, Staging,
 };
 use contourmaps::pipeline::{self, Progress, RunOptions, RunResult};
 use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
@@ -118,8 +118,9 @@ struct OptimizeArgs {
     noise_floor: Option<f64>,
 }
 
+/// What a run writes beside its tables.
 #[derive(Args)]
-struct RenderArgs {
+struct OutputArgs {
     /// Skip the pictures (plots/, transfer/, report.html).
     #[arg(long)]
     no_render: bool,
@@ -129,6 +130,10 @@ struct RenderArgs {
     /// Also draw the label transfer from shape A to shape B (repeatable), e.g. `--pair a,b`.
     #[arg(long, value_name = "A,B", value_parser = parse_pair)]
     pair: Vec<(String, String)>,
+    /// Also write each round's LP of Problem 2 as lp/round-K.mps (free MPS), to solve with
+    /// any LP solver and check against iterations.csv's lp_objective.
+    #[arg(long)]
+    export_lp: bool,
 }
 
 #[derive(Args)]
@@ -144,7 +149,7 @@ struct RunArgs {
     #[command(flatten)]
     optimize: OptimizeArgs,
     #[command(flatten)]
-    render: RenderArgs,
+    output: OutputArgs,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -182,7 +187,7 @@ struct ImproveArgs {
     #[command(flatten)]
     optimize: OptimizeArgs,
     #[command(flatten)]
-    render: RenderArgs,
+    output: OutputArgs,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -389,14 +394,17 @@ fn finish_run(
     result: &RunResult,
     staging: Staging,
     skipped: &[SkippedShape],
-    render: &RenderArgs,
+    output: &OutputArgs,
 ) -> Result<()> {
     write_run(result, &staging, skipped)?;
-    if !render.no_render {
+    if output.export_lp {
+        write_lps(result, &staging)?;
+    }
+    if !output.no_render {
         let started = std::time::Instant::now();
         let options = RenderOptions::default()
-            .with_transfer(render.transfer)
-            .with_pairs(render.pair.clone());
+            .with_transfer(output.transfer)
+            .with_pairs(output.pair.clone());
         let written = render_run(result, &options, &staging)?;
         eprintln!(
             "rendered {} files in {:.2} s",
@@ -431,7 +439,7 @@ fn run(args: &RunArgs) -> Result<()> {
     let staging = stage(&args.out)?;
     let (collection, skipped) = args.input.load()?;
     let result = pipeline::run(&collection, &options, &Bars::new())?;
-    finish_run(&result, staging, &skipped, &args.render)
+    finish_run(&result, staging, &skipped, &args.output)
 }
 
 fn maps(args: &MapsArgs) -> Result<()> {
@@ -479,7 +487,7 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let (shapes, label_names, maps) =
         read_points_and_maps(&args.points, &args.maps, args.truth.as_deref())?;
     let result = pipeline::improve_maps(shapes, label_names, maps, None, &options, &Bars::new())?;
-    finish_run(&result, staging, &[], &args.render)
+    finish_run(&result, staging, &[], &args.output)
 }
 
 fn eval(args: &EvalArgs) -> Result<()> {

@@ -2,6 +2,7 @@
 //! temporary sibling folder that is renamed into place only once complete.
 
 use crate::consistency::consensus::disagreements;
+use crate::consistency::lp::write_mps;
 use crate::eval::{Accuracy, Stats};
 use crate::interop::{maps_csv, maps_npy};
 use crate::pipeline::{PreparedShape, RunResult};
@@ -82,6 +83,27 @@ impl Staging {
         }
         let mut file = fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
         file.write_all(bytes).map_err(|e| Error::io(&path, e))
+    }
+
+    /// Streams a file to `relative` inside the staging folder, creating subfolders: for files
+    /// too large to build in memory first.
+    ///
+    /// # Errors
+    /// [`Error::Io`] on failure, of creating the file or of `fill`.
+    pub fn write_with(
+        &self,
+        relative: &str,
+        fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<()> {
+        let path = self.temp.join(relative);
+        if let Some(dir) = path.parent() {
+            fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        let file = fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+        let mut out = std::io::BufWriter::new(file);
+        fill(&mut out)
+            .and_then(|()| out.flush())
+            .map_err(|e| Error::io(&path, e))
     }
 
     /// Moves the finished folder into place, replacing an earlier output there.
@@ -418,6 +440,23 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(|e| Error::InvalidMaps(format!("cannot format summary: {e}")))?;
     staging.write("summary.json", &json)
+}
+
+/// Writes `lp/round-K.mps` for every row K of `iterations.csv`: the LP of Problem 2 solved on
+/// Mᴷ, noise floor included, in free MPS ([`write_mps`]), to be solved by any LP solver and
+/// checked against that row's `lp_objective`.
+///
+/// # Errors
+/// [`Error::Io`] on failure.
+pub fn write_lps(result: &RunResult, staging: &Staging) -> Result<()> {
+    let n = result.shapes.len();
+    for (k, iteration) in result.improvement.iterations.iter().enumerate() {
+        let triangles = result.options.improve.lp_triangles(&iteration.triangles);
+        staging.write_with(&format!("lp/round-{k}.mps"), |out| {
+            write_mps(n, &triangles, out)
+        })?;
+    }
+    Ok(())
 }
 
 /// Writes `pairs.csv` (`source,target,label_error,landmark_error`) and `summary.json` for

@@ -431,3 +431,107 @@ fn front_end_options_are_checked_and_recorded() {
         fs::read(plain.join("maps/initial.csv")).unwrap()
     );
 }
+
+/// An LP read back from free MPS: objective coefficient per column, and per `G` row its
+/// columns and right-hand side.
+struct Mps {
+    objective: BTreeMap<String, f64>,
+    rows: BTreeMap<String, (Vec<String>, f64)>,
+}
+
+fn read_mps(path: &Path) -> Mps {
+    let text = fs::read_to_string(path).unwrap();
+    let mut mps = Mps {
+        objective: BTreeMap::new(),
+        rows: BTreeMap::new(),
+    };
+    let mut section = "";
+    for line in text.lines() {
+        if !line.starts_with(' ') {
+            section = line.split_whitespace().next().unwrap();
+            continue;
+        }
+        let f: Vec<&str> = line.split_whitespace().collect();
+        match (section, f.as_slice()) {
+            ("ROWS", ["N", "obj"]) => {}
+            ("ROWS", ["G", row]) => {
+                mps.rows.insert(row.to_string(), (Vec::new(), 0.0));
+            }
+            ("COLUMNS", [col, "obj", w]) => {
+                mps.objective.insert(col.to_string(), w.parse().unwrap());
+            }
+            ("COLUMNS", [col, row, "1"]) => mps.rows.get_mut(*row).unwrap().0.push(col.to_string()),
+            ("RHS", ["rhs", row, value]) => {
+                mps.rows.get_mut(*row).unwrap().1 = value.parse().unwrap()
+            }
+            _ => panic!("{}: unexpected line {line:?}", path.display()),
+        }
+    }
+    mps
+}
+
+#[test]
+fn exported_lps_are_the_lps_solved() {
+    let tmp = tempfile::tempdir().unwrap();
+    let input = tmp.path().join("in");
+    fs::create_dir(&input).unwrap();
+    write_collection(&input);
+    for extra in [&[][..], &["--noise-floor", "0.5"][..]] {
+        let out = tmp.path().join("out");
+        run(
+            &input,
+            &out,
+            &[&["--export-lp", "--no-render"], extra].concat(),
+        );
+        let iterations = fs::read_to_string(out.join("iterations.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = iterations
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        let files = fs::read_dir(out.join("lp")).unwrap().count();
+        assert_eq!(files, rows.len(), "one LP per row of iterations.csv");
+        for (k, row) in rows.iter().enumerate() {
+            let mps = read_mps(&out.join(format!("lp/round-{k}.mps")));
+            assert_eq!(
+                mps.rows.len(),
+                row[2].parse::<usize>().unwrap(),
+                "{extra:?}"
+            );
+            assert!(mps
+                .rows
+                .values()
+                .all(|(cols, rhs)| cols.len() == 3 && *rhs > 0.0));
+        }
+        // The first LP's optimum is in pairs.csv: it satisfies every exported row and its
+        // exported objective is the one iterations.csv reports.
+        let mps = read_mps(&out.join("lp/round-0.mps"));
+        let names: Vec<String> = (0..6).map(|s| format!("star{s}")).collect();
+        let pairs = fs::read_to_string(out.join("pairs.csv")).unwrap();
+        let mut cost = BTreeMap::new();
+        for line in pairs.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            let i = names.iter().position(|n| n == f[0]).unwrap();
+            let j = names.iter().position(|n| n == f[1]).unwrap();
+            cost.insert(
+                format!("c_{}_{}", i.min(j), i.max(j)),
+                f[3].parse::<f64>().unwrap(),
+            );
+        }
+        let objective: f64 = mps.objective.iter().map(|(c, w)| w * cost[c]).sum();
+        let reported: f64 = rows[0][1].parse().unwrap();
+        assert!(
+            (objective - reported).abs() <= 1e-9 * reported.abs(),
+            "{objective} vs {reported}"
+        );
+        let largest = mps.rows.values().map(|r| r.1).fold(0.0, f64::max);
+        for (name, (cols, rhs)) in &mps.rows {
+            let lhs: f64 = cols.iter().map(|c| cost[c]).sum();
+            assert!(lhs >= rhs - 1e-7 * largest, "{name}: {lhs} < {rhs}");
+        }
+    }
+    // Without the flag there is no lp/ folder.
+    let plain = tmp.path().join("plain");
+    run(&input, &plain, &["--no-render"]);
+    assert!(!plain.join("lp").exists());
+}

@@ -115,6 +115,38 @@ struct Problem2 {
 }
 
 impl Problem2 {
+    /// The LP for `n` shapes and the triangle costs `triangles`, and the edge (`i * n + j`,
+    /// i < j) of each variable.
+    fn new(n: usize, triangles: &[TriangleCost]) -> (Problem2, Vec<usize>) {
+        let edge = |a: usize, b: usize| a.min(b) * n + a.max(b);
+        let edges_of = |t: &TriangleCost| {
+            let [i, j, k] = t.shapes;
+            [edge(i, j), edge(j, k), edge(i, k)]
+        };
+        let mut weight_sum = vec![0.0; n * n];
+        for t in triangles {
+            for e in edges_of(t) {
+                weight_sum[e] += t.cost;
+            }
+        }
+        let mut var_of = vec![usize::MAX; n * n];
+        let mut edge_of = Vec::new();
+        let mut weights = Vec::new();
+        for (e, &sum) in weight_sum.iter().enumerate() {
+            if sum > 0.0 {
+                var_of[e] = edge_of.len();
+                edge_of.push(e);
+                weights.push(1.0 / sum);
+            }
+        }
+        let rows = triangles
+            .iter()
+            .filter(|t| t.cost > 0.0)
+            .map(|t| (edges_of(t).map(|e| var_of[e]), t.cost))
+            .collect();
+        (Problem2 { weights, rows }, edge_of)
+    }
+
     /// Solves the LP restricted to `rows` (indices into `self.rows`); values per variable.
     fn solve(&self, rows: &[usize], solver: LpSolver) -> Result<Vec<f64>> {
         if solver == LpSolver::Native {
@@ -193,6 +225,51 @@ fn solve_model<M: SolverModel>(
     Ok(x.iter().map(|&v| solution.value(v)).collect())
 }
 
+/// Writes Problem 2 for `n` shapes and the triangle costs `triangles` in free MPS, the format
+/// every LP solver reads, so that its optimum can be checked independently: variable `c_I_J`
+/// is the cost of the edge {I, J} (I < J, shape indices in the run's order), row `t_I_J_K`
+/// the triangle's constraint, numbers in shortest round-trip form. The objective Σ w_e c_e is
+/// the one `iterations.csv` reports as `lp_objective`.
+///
+/// # Errors
+/// Whatever `out` returns.
+pub fn write_mps(
+    n: usize,
+    triangles: &[TriangleCost],
+    out: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    let (problem, edge_of) = Problem2::new(n, triangles);
+    let column = |v: usize| format!("c_{}_{}", edge_of[v] / n, edge_of[v] % n);
+    let row_names: Vec<String> = triangles
+        .iter()
+        .filter(|t| t.cost > 0.0)
+        .map(|t| format!("t_{}_{}_{}", t.shapes[0], t.shapes[1], t.shapes[2]))
+        .collect();
+    let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); problem.weights.len()];
+    for (r, (vars, _)) in problem.rows.iter().enumerate() {
+        for &v in vars {
+            rows_of[v].push(r);
+        }
+    }
+    writeln!(out, "NAME problem2\nROWS\n N obj")?;
+    for name in &row_names {
+        writeln!(out, " G {name}")?;
+    }
+    writeln!(out, "COLUMNS")?;
+    for (v, rows) in rows_of.iter().enumerate() {
+        let name = column(v);
+        writeln!(out, " {name} obj {}", problem.weights[v])?;
+        for &r in rows {
+            writeln!(out, " {name} {} 1", row_names[r])?;
+        }
+    }
+    writeln!(out, "RHS")?;
+    for (name, (_, rhs)) in row_names.iter().zip(&problem.rows) {
+        writeln!(out, " rhs {name} {rhs}")?;
+    }
+    writeln!(out, "ENDATA")
+}
+
 /// Solves Problem 2 for `n` shapes and the triangle costs `triangles`.
 ///
 /// # Errors
@@ -206,33 +283,7 @@ pub fn solve_problem2(
     triangles: &[TriangleCost],
     options: &LpOptions,
 ) -> Result<LpSolution> {
-    let edge = |a: usize, b: usize| a.min(b) * n + a.max(b);
-    let edges_of = |t: &TriangleCost| {
-        let [i, j, k] = t.shapes;
-        [edge(i, j), edge(j, k), edge(i, k)]
-    };
-    let mut weight_sum = vec![0.0; n * n];
-    for t in triangles {
-        for e in edges_of(t) {
-            weight_sum[e] += t.cost;
-        }
-    }
-    let mut var_of = vec![usize::MAX; n * n];
-    let mut edge_of = Vec::new();
-    let mut weights = Vec::new();
-    for (e, &sum) in weight_sum.iter().enumerate() {
-        if sum > 0.0 {
-            var_of[e] = edge_of.len();
-            edge_of.push(e);
-            weights.push(1.0 / sum);
-        }
-    }
-    let rows: Vec<([usize; 3], f64)> = triangles
-        .iter()
-        .filter(|t| t.cost > 0.0)
-        .map(|t| (edges_of(t).map(|e| var_of[e]), t.cost))
-        .collect();
-    let problem = Problem2 { weights, rows };
+    let (problem, edge_of) = Problem2::new(n, triangles);
     let mut solution = LpSolution {
         costs: vec![0.0; n * n],
         objective: 0.0,
@@ -320,6 +371,28 @@ mod tests {
             // w_{01} = 1/0.4, so the objective is 0.2 / 0.4.
             assert!((s.objective - 0.5).abs() < 1e-7);
         }
+    }
+
+    #[test]
+    fn mps_lists_the_lp_by_columns() {
+        let t = [
+            tri(0, 1, 2, 0.2),
+            tri(0, 1, 3, 0.2),
+            tri(0, 2, 3, 0.0),
+            tri(1, 2, 3, 0.0),
+        ];
+        let mut text = Vec::new();
+        write_mps(4, &t, &mut text).unwrap();
+        // w_{01} = 1 / (0.2 + 0.2), every other edge of a costly triangle 1 / 0.2; the
+        // triangles that cost nothing are no rows.
+        let expected = "NAME problem2\nROWS\n N obj\n G t_0_1_2\n G t_0_1_3\nCOLUMNS\n\
+            \x20c_0_1 obj 2.5\n c_0_1 t_0_1_2 1\n c_0_1 t_0_1_3 1\n\
+            \x20c_0_2 obj 5\n c_0_2 t_0_1_2 1\n\
+            \x20c_0_3 obj 5\n c_0_3 t_0_1_3 1\n\
+            \x20c_1_2 obj 5\n c_1_2 t_0_1_2 1\n\
+            \x20c_1_3 obj 5\n c_1_3 t_0_1_3 1\n\
+            RHS\n rhs t_0_1_2 0.2\n rhs t_0_1_3 0.2\nENDATA\n";
+        assert_eq!(String::from_utf8(text).unwrap(), expected);
     }
 
     #[test]

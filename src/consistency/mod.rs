@@ -17,6 +17,7 @@ use cycles::{mean_cost, triangle_costs, TriangleCost};
 use lp::{solve_problem2, LpOptions, LpSolution};
 pub use paths::PathTrees;
 use rayon::prelude::*;
+use std::borrow::Cow;
 
 /// Settings of Algorithm 1.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,6 +111,31 @@ impl ImproveOptions {
     pub fn with_lp(mut self, value: LpOptions) -> Self {
         self.lp = value;
         self
+    }
+
+    /// The triangle costs that Problem 2 is given under these options: `triangles` as they
+    /// are, or, with a [`ImproveOptions::noise_floor`] at quantile q, each less the q-quantile
+    /// of all of them (at least 0).
+    pub fn lp_triangles<'a>(&self, triangles: &'a [TriangleCost]) -> Cow<'a, [TriangleCost]> {
+        let Some(q) = self.noise_floor else {
+            return Cow::Borrowed(triangles);
+        };
+        let mut costs: Vec<f64> = triangles.iter().map(|t| t.cost).collect();
+        costs.sort_by(f64::total_cmp);
+        let floor = if costs.is_empty() {
+            0.0
+        } else {
+            crate::eval::percentile(&costs, q.clamp(0.0, 1.0))
+        };
+        Cow::Owned(
+            triangles
+                .iter()
+                .map(|t| TriangleCost {
+                    shapes: t.shapes,
+                    cost: (t.cost - floor).max(0.0),
+                })
+                .collect(),
+        )
     }
 }
 
@@ -361,10 +387,7 @@ pub fn improve(
         let triangles = triangle_costs(&current, metrics);
         let consistency = mean_cost(&triangles);
         observer.stage(k, "LP");
-        let lp = match options.noise_floor {
-            None => solve_problem2(n, &triangles, &options.lp)?,
-            Some(q) => solve_problem2(n, &above_noise(&triangles, q), &options.lp)?,
-        };
+        let lp = solve_problem2(n, &options.lp_triangles(&triangles), &options.lp)?;
         let mut row = Iteration {
             triangles,
             consistency,
@@ -411,24 +434,6 @@ pub fn improve(
         iterations.push(row);
         current = next;
     }
-}
-
-/// The triangle costs less their `q`-quantile (clamped at 0): C_γ beyond the noise level.
-fn above_noise(triangles: &[TriangleCost], q: f64) -> Vec<TriangleCost> {
-    let mut costs: Vec<f64> = triangles.iter().map(|t| t.cost).collect();
-    costs.sort_by(f64::total_cmp);
-    let floor = if costs.is_empty() {
-        0.0
-    } else {
-        crate::eval::percentile(&costs, q.clamp(0.0, 1.0))
-    };
-    triangles
-        .iter()
-        .map(|t| TriangleCost {
-            shapes: t.shapes,
-            cost: (t.cost - floor).max(0.0),
-        })
-        .collect()
 }
 
 /// Checks that `maps` has both directions of every edge it has, and `metrics` fit its shapes.
@@ -558,7 +563,9 @@ mod tests {
         };
         let triangles = [t(0.01), t(0.02), t(0.03), t(0.5), t(0.02)];
         // The median cost is 0.02: it and everything below drop to 0.
-        let cut: Vec<f64> = above_noise(&triangles, 0.5)
+        let floor = |q| ImproveOptions::default().with_noise_floor(Some(q));
+        let cut: Vec<f64> = floor(0.5)
+            .lp_triangles(&triangles)
             .iter()
             .map(|t| t.cost)
             .collect();
@@ -566,6 +573,9 @@ mod tests {
         for (c, e) in cut.iter().zip(expected) {
             assert!((c - e).abs() < 1e-12, "{cut:?}");
         }
-        assert_eq!(above_noise(&triangles, 0.0)[3].cost, 0.49);
+        assert_eq!(floor(0.0).lp_triangles(&triangles)[3].cost, 0.49);
+        // Without a floor the LP gets the costs themselves.
+        let plain = ImproveOptions::default();
+        assert!(matches!(plain.lp_triangles(&triangles), Cow::Borrowed(_)));
     }
 }
