@@ -9,7 +9,8 @@ use contourmaps::features::Features;
 use contourmaps::interop::{read_maps, read_points_folder};
 use contourmaps::io::{load_collection, Collection, LoadOptions};
 use contourmaps::output::{
-    write_compare, write_eval, write_lps, write_matching, write_run, SkippedShape, Staging,
+    check_lp_export, write_compare, write_eval, write_lps, write_matching, write_run, SkippedShape,
+    Staging,
 };
 use contourmaps::pipeline::{self, Progress, RunOptions, RunResult};
 use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
@@ -435,6 +436,9 @@ fn run(args: &RunArgs) -> Result<()> {
         .with_improve(args.optimize.improve_options()?)
         .with_method(args.method.method());
     options.validate()?;
+    if args.output.export_lp {
+        check_lp_export(options.method)?;
+    }
     set_threads(args.threads)?;
     let staging = stage(&args.out)?;
     let (collection, skipped) = args.input.load()?;
@@ -482,6 +486,9 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let options = RunOptions::default()
         .with_improve(args.optimize.improve_options()?)
         .with_method(args.method.method());
+    if args.output.export_lp {
+        check_lp_export(options.method)?;
+    }
     set_threads(args.threads)?;
     let staging = stage(&args.out)?;
     let (shapes, label_names, maps) =

@@ -3,6 +3,7 @@
 
 use crate::consistency::consensus::disagreements;
 use crate::consistency::lp::write_mps;
+use crate::consistency::Method;
 use crate::eval::{Accuracy, Stats};
 use crate::interop::{maps_csv, maps_npy};
 use crate::pipeline::{PreparedShape, RunResult};
@@ -442,13 +443,32 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
     staging.write("summary.json", &json)
 }
 
+/// Checks, before a run, that `method` solves the LPs that `--export-lp` would write.
+///
+/// # Errors
+/// [`Error::InvalidOption`] for a baseline, which solves none.
+pub fn check_lp_export(method: Method) -> Result<()> {
+    if method.solves_lp() {
+        return Ok(());
+    }
+    Err(Error::InvalidOption {
+        name: "--export-lp",
+        reason: format!(
+            "--method {} solves no LP; --method lp or lp-consensus does",
+            method.name()
+        ),
+    })
+}
+
 /// Writes `lp/round-K.mps` for every row K of `iterations.csv`: the LP of Problem 2 solved on
 /// Mᴷ, noise floor included, in free MPS ([`write_mps`]), to be solved by any LP solver and
 /// checked against that row's `lp_objective`.
 ///
 /// # Errors
+/// [`Error::InvalidOption`] when the run's method solves no LP ([`check_lp_export`]), and
 /// [`Error::Io`] on failure.
 pub fn write_lps(result: &RunResult, staging: &Staging) -> Result<()> {
+    check_lp_export(result.options.method)?;
     let n = result.shapes.len();
     for (k, iteration) in result.improvement.iterations.iter().enumerate() {
         let triangles = result.options.improve.lp_triangles(&iteration.triangles);

@@ -534,4 +534,24 @@ fn exported_lps_are_the_lps_solved() {
     let plain = tmp.path().join("plain");
     run(&input, &plain, &["--no-render"]);
     assert!(!plain.join("lp").exists());
+    // A baseline solves no LP: refused before anything runs.
+    let refused = tmp.path().join("refused");
+    let result = binary()
+        .args([
+            "run",
+            input.to_str().unwrap(),
+            "--method",
+            "charpiat",
+            "--export-lp",
+        ])
+        .args(["--out", refused.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!result.status.success());
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(
+        stderr.contains("--export-lp") && stderr.contains("charpiat"),
+        "{stderr}"
+    );
+    assert!(!refused.exists());
 }

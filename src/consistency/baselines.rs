@@ -50,6 +50,12 @@ impl Method {
             Method::LpConsensus => "lp-consensus",
         }
     }
+
+    /// True for the methods that solve Problem 2 every round (Algorithm 1 and its variant);
+    /// the baselines reroute once under other costs.
+    pub fn solves_lp(self) -> bool {
+        matches!(self, Method::Lp | Method::LpConsensus)
+    }
 }
 
 /// Improves `maps` with `method`.
