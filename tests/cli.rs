@@ -36,24 +36,36 @@ fn write_collection(dir: &Path) {
     }
 }
 
-fn run(input: &Path, out: &Path, extra: &[&str]) {
-    let status = binary()
+/// `contourmaps run INPUT --out OUT --points 48 EXTRA…`, finished.
+fn run_output(input: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    binary()
         .args([
             "run",
             input.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
-            "--points",
-            "48",
         ])
+        .args(["--points", "48"])
         .args(extra)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+fn run(input: &Path, out: &Path, extra: &[&str]) {
+    let result = run_output(input, out, extra);
     assert!(
-        status.status.success(),
+        result.status.success(),
         "{}",
-        String::from_utf8_lossy(&status.stderr)
+        String::from_utf8_lossy(&result.stderr)
     );
+}
+
+/// A run that must fail and leave no output; its stderr.
+fn refused_run(input: &Path, out: &Path, extra: &[&str]) -> String {
+    let result = run_output(input, out, extra);
+    assert!(!result.status.success());
+    assert!(!out.exists(), "{} was written", out.display());
+    String::from_utf8_lossy(&result.stderr).into_owned()
 }
 
 /// Every file under `root`, relative path → bytes; summary.json without its timings.
@@ -197,22 +209,11 @@ fn bad_input_fails_with_a_message_and_no_output() {
     write_collection(&input);
     fs::write(input.join("star9.csv"), "x,y\n0,0\n1,oops\n").unwrap();
     let out = tmp.path().join("out");
-    let result = binary()
-        .args([
-            "run",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(!result.status.success());
-    let stderr = String::from_utf8_lossy(&result.stderr);
+    let stderr = refused_run(&input, &out, &[]);
     assert!(
         stderr.contains("star9.csv:3") && stderr.contains("not a number"),
         "{stderr}"
     );
-    assert!(!out.exists());
     assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 1);
 
     // --skip-bad goes on without it and lists it.
@@ -223,17 +224,8 @@ fn bad_input_fails_with_a_message_and_no_output() {
     let few = tmp.path().join("few");
     fs::create_dir(&few).unwrap();
     fs::copy(input.join("star0.csv"), few.join("a.csv")).unwrap();
-    let result = binary()
-        .args([
-            "run",
-            few.to_str().unwrap(),
-            "--out",
-            tmp.path().join("o2").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(!result.status.success());
-    assert!(String::from_utf8_lossy(&result.stderr).contains("need at least 3"));
+    let stderr = refused_run(&few, &tmp.path().join("o2"), &[]);
+    assert!(stderr.contains("need at least 3"), "{stderr}");
 
     let result = binary()
         .args(["run", input.to_str().unwrap(), "--points", "4"])
@@ -388,16 +380,9 @@ fn front_end_options_are_checked_and_recorded() {
     fs::create_dir(&input).unwrap();
     write_collection(&input);
     for bad in ["--step-penalty=-1", "--step-penalty=inf", "--neighbors=1"] {
-        let result = binary()
-            .args(["run", input.to_str().unwrap(), bad])
-            .args(["--out", tmp.path().join("bad").to_str().unwrap()])
-            .output()
-            .unwrap();
-        assert!(!result.status.success());
-        let stderr = String::from_utf8_lossy(&result.stderr);
+        let stderr = refused_run(&input, &tmp.path().join("bad"), &[bad]);
         let flag = bad.split('=').next().unwrap();
         assert!(stderr.contains(flag), "{stderr}");
-        assert!(!tmp.path().join("bad").exists());
     }
     let out = tmp.path().join("multi");
     run(
@@ -536,22 +521,9 @@ fn exported_lps_are_the_lps_solved() {
     assert!(!plain.join("lp").exists());
     // A baseline solves no LP: refused before anything runs.
     let refused = tmp.path().join("refused");
-    let result = binary()
-        .args([
-            "run",
-            input.to_str().unwrap(),
-            "--method",
-            "charpiat",
-            "--export-lp",
-        ])
-        .args(["--out", refused.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(!result.status.success());
-    let stderr = String::from_utf8_lossy(&result.stderr);
+    let stderr = refused_run(&input, &refused, &["--method", "charpiat", "--export-lp"]);
     assert!(
         stderr.contains("--export-lp") && stderr.contains("charpiat"),
         "{stderr}"
     );
-    assert!(!refused.exists());
 }

@@ -347,15 +347,19 @@ mod tests {
         v
     }
 
-    #[test]
-    fn one_bad_edge_among_four_shapes() {
-        // Edge {0,1} is bad: both triangles through it cost 0.2, the others 0.
-        let t = [
+    /// Four shapes whose edge {0,1} is bad: both triangles through it cost 0.2, the others 0.
+    fn one_bad_edge() -> [TriangleCost; 4] {
+        [
             tri(0, 1, 2, 0.2),
             tri(0, 1, 3, 0.2),
             tri(0, 2, 3, 0.0),
             tri(1, 2, 3, 0.0),
-        ];
+        ]
+    }
+
+    #[test]
+    fn one_bad_edge_among_four_shapes() {
+        let t = one_bad_edge();
         for options in every_variant() {
             let s = solve_problem2(4, &t, &options).unwrap();
             assert_eq!(s.constraints, 2);
@@ -375,14 +379,8 @@ mod tests {
 
     #[test]
     fn mps_lists_the_lp_by_columns() {
-        let t = [
-            tri(0, 1, 2, 0.2),
-            tri(0, 1, 3, 0.2),
-            tri(0, 2, 3, 0.0),
-            tri(1, 2, 3, 0.0),
-        ];
         let mut text = Vec::new();
-        write_mps(4, &t, &mut text).unwrap();
+        write_mps(4, &one_bad_edge(), &mut text).unwrap();
         // w_{01} = 1 / (0.2 + 0.2), every other edge of a costly triangle 1 / 0.2; the
         // triangles that cost nothing are no rows.
         let expected = "NAME problem2\nROWS\n N obj\n G t_0_1_2\n G t_0_1_3\nCOLUMNS\n\
