@@ -36,6 +36,15 @@ fn write_collection(dir: &Path) {
     }
 }
 
+/// A temporary folder with the six stars of [`write_collection`] in `in/`.
+fn stars() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let input = tmp.path().join("in");
+    fs::create_dir(&input).unwrap();
+    write_collection(&input);
+    (tmp, input)
+}
+
 /// `contourmaps run INPUT --out OUT --points 48 EXTRA…`, finished.
 fn run_output(input: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     binary()
@@ -102,10 +111,7 @@ fn header(path: &Path) -> String {
 
 #[test]
 fn run_writes_every_file_of_the_contract() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     let out = tmp.path().join("out");
     run(&input, &out, &[]);
     for s in 0..6 {
@@ -176,10 +182,7 @@ fn run_writes_every_file_of_the_contract() {
 
 #[test]
 fn runs_are_byte_identical_whatever_the_thread_count() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     let (a, b, c) = (
         tmp.path().join("a"),
         tmp.path().join("b"),
@@ -203,10 +206,7 @@ fn runs_are_byte_identical_whatever_the_thread_count() {
 
 #[test]
 fn bad_input_fails_with_a_message_and_no_output() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     fs::write(input.join("star9.csv"), "x,y\n0,0\n1,oops\n").unwrap();
     let out = tmp.path().join("out");
     let stderr = refused_run(&input, &out, &[]);
@@ -245,10 +245,7 @@ fn contourmaps(args: &[&str]) {
 
 #[test]
 fn stages_as_commands_reproduce_run() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     let path = |name: &str| tmp.path().join(name).to_str().unwrap().to_string();
     run(&input, &tmp.path().join("run"), &["--no-render"]);
     contourmaps(&[
@@ -323,10 +320,7 @@ fn stages_as_commands_reproduce_run() {
 
 #[test]
 fn compare_lists_every_method() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     let out = tmp.path().join("cmp");
     contourmaps(&[
         "compare",
@@ -375,10 +369,7 @@ fn compare_lists_every_method() {
 
 #[test]
 fn front_end_options_are_checked_and_recorded() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     for bad in ["--step-penalty=-1", "--step-penalty=inf", "--neighbors=1"] {
         let stderr = refused_run(&input, &tmp.path().join("bad"), &[bad]);
         let flag = bad.split('=').next().unwrap();
@@ -457,10 +448,7 @@ fn read_mps(path: &Path) -> Mps {
 
 #[test]
 fn exported_lps_are_the_lps_solved() {
-    let tmp = tempfile::tempdir().unwrap();
-    let input = tmp.path().join("in");
-    fs::create_dir(&input).unwrap();
-    write_collection(&input);
+    let (tmp, input) = stars();
     for extra in [&[][..], &["--noise-floor", "0.5"][..]] {
         let out = tmp.path().join("out");
         run(
