@@ -15,7 +15,8 @@
 //! The default backend, [`LpSolver::Native`], is a dedicated interior-point method (`ipm.rs`
 //! beside this file) whose work per iteration is at most one Cholesky factorisation of an
 //! edges × edges matrix plus O(rows) passes (the first iterations need none): the rows' count
-//! barely matters, so all rows are solved at once. The general backends go through good_lp.
+//! barely matters, so all rows are solved at once. The general backends go through good_lp,
+//! and [`write_mps`] writes the LP for any other solver.
 
 mod ipm;
 
@@ -240,6 +241,7 @@ pub fn write_mps(
 ) -> std::io::Result<()> {
     let (problem, edge_of) = Problem2::new(n, triangles);
     let column = |v: usize| format!("c_{}_{}", edge_of[v] / n, edge_of[v] % n);
+    // The rows of `problem`, in its order: the triangles that cost something.
     let row_names: Vec<String> = triangles
         .iter()
         .filter(|t| t.cost > 0.0)
