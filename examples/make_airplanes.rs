@@ -3,7 +3,12 @@
 //!
 //! ```text
 //! cargo run --release --example make_airplanes -- data/airplanes
+//! cargo run --release --example make_airplanes -- --seed 3 /tmp/planes/s3
 //! ```
+//!
+//! `--seed S` (default 0, which gives `data/airplanes`) draws another collection of the same
+//! 20 designs: every dimension, sweep, tip shape and pose is drawn anew, so fresh collections
+//! of the same kind can be used as held-out sets (docs/quality.md).
 //!
 //! Each aircraft is built from parts in its own model frame (nose at the origin, tail towards
 //! +y, the aircraft's left wing towards −x as seen from above): a fuselage path with Bézier
@@ -1453,7 +1458,7 @@ fn random_pose(rng: &mut Rng, plane: &Airplane) -> Pose {
 }
 
 /// `README.md` of the generated folder, with one table row per shape.
-fn readme(rows: &[(String, String)]) -> String {
+fn readme(rows: &[(String, String)], seed: u64) -> String {
     let mut out = String::from(
         r#"# airplanes: 20 synthetic aircraft planforms
 
@@ -1469,7 +1474,7 @@ Made by `examples/make_airplanes.rs` (deterministic: a seeded splitmix64 stream 
 regenerate with
 
 ```
-cargo run --release --example make_airplanes -- data/airplanes
+cargo run --release --example make_airplanes -- SEED_ARG data/airplanes
 ```
 
 ## Files
@@ -1500,15 +1505,28 @@ Coordinates have 4 decimals.
     for (name, description) in rows {
         let _ = writeln!(out, "| `{name}` | {description} |");
     }
-    out
+    let arguments = match seed {
+        0 => "data/airplanes".to_string(),
+        _ => format!("--seed {seed} DIR"),
+    };
+    out.replace("SEED_ARG data/airplanes", &arguments)
 }
 
 fn main() -> std::io::Result<()> {
-    let dir = PathBuf::from(
-        std::env::args()
-            .nth(1)
-            .unwrap_or_else(|| "data/airplanes".into()),
-    );
+    let mut dir = PathBuf::from("data/airplanes");
+    let mut seed = 0u64;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--seed" => {
+                seed = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--seed N (a whole number)")
+            }
+            _ => dir = PathBuf::from(arg),
+        }
+    }
     std::fs::create_dir_all(&dir)?;
     let mut counts = std::collections::BTreeMap::new();
     let mut rows = Vec::new();
@@ -1516,7 +1534,7 @@ fn main() -> std::io::Result<()> {
         let count = counts.entry(kind).or_insert(0);
         *count += 1;
         let name = format!("{kind}_{count:02}");
-        let mut rng = Rng(0x5eed_0000 + index as u64);
+        let mut rng = Rng(0x5eed_0000 + index as u64 + (seed << 32));
         let plane = build(&mut rng);
         debug_assert_eq!(plane.kind, kind);
         let pose = random_pose(&mut rng, &plane);
@@ -1524,5 +1542,5 @@ fn main() -> std::io::Result<()> {
         rows.push((name.clone(), plane.description.clone()));
         println!("{name}: {}", plane.description);
     }
-    std::fs::write(dir.join("README.md"), readme(&rows))
+    std::fs::write(dir.join("README.md"), readme(&rows, seed))
 }

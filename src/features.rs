@@ -5,8 +5,10 @@
 use crate::curvature::curvature;
 use crate::Shape;
 
-/// How many scales [`Features::MultiScale`] uses.
-pub const SCALES: usize = 3;
+/// How many scales [`Features::MultiScale`] uses. Two: a third at 16σ made maps worse on
+/// every family of collections measured (docs/quality.md), since at that width curvature
+/// describes the coarse shape, which non-rigid variation changes most.
+pub const SCALES: usize = 2;
 
 /// Each scale of [`Features::MultiScale`] is this many times the previous one.
 pub const SCALE_STEP: f64 = 4.0;
@@ -18,10 +20,10 @@ pub enum Features {
     /// Curvature smoothed at one scale (the paper; the default).
     #[default]
     Curvature,
-    /// Curvature at [`SCALES`] scales σ, σ·[`SCALE_STEP`], σ·[`SCALE_STEP`]² (σ the smoothing),
-    /// compared by the L1 distance. Unweighted: smoothing already shrinks the coarse channels,
-    /// so the finest still dominates and the coarse ones break its ties (measured in
-    /// docs/quality.md, weighting the coarse scales up by their width made maps worse).
+    /// Curvature at [`SCALES`] scales σ and σ·[`SCALE_STEP`] (σ the smoothing), compared by
+    /// the L1 distance. Unweighted: smoothing already shrinks the coarse channel, so the fine
+    /// one still dominates and the coarse one breaks its ties (docs/quality.md: weighting the
+    /// coarse channel by 0.5, 0.75, 1.5 or 2 instead made maps worse).
     MultiScale,
 }
 
@@ -136,5 +138,26 @@ mod tests {
         let multi = Signal::of(&shape, Features::MultiScale, 0.02);
         assert_eq!(multi.curvature(), curvature(&shape, 0.02));
         assert_eq!(multi.len(), 64);
+    }
+
+    #[test]
+    fn the_coarse_channel_is_the_curvature_four_times_as_smooth() {
+        // An ellipse, so that smoothing changes the curvature.
+        let points: Vec<Point2<f64>> = (0..200)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / 200.0;
+                Point2::new(3.0 * t.cos(), t.sin())
+            })
+            .collect();
+        let shape = crate::resample(&crate::Contour::new(points), 128);
+        let Signal::MultiScale(values) = Signal::of(&shape, Features::MultiScale, 0.01) else {
+            panic!("multi-scale signal expected");
+        };
+        let fine = curvature(&shape, 0.01);
+        let coarse = curvature(&shape, 0.04);
+        assert!(fine.iter().zip(&coarse).any(|(f, c)| (f - c).abs() > 0.1));
+        for (p, v) in values.iter().enumerate() {
+            assert_eq!(*v, [fine[p], coarse[p]]);
+        }
     }
 }

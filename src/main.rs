@@ -64,7 +64,7 @@ struct InputArgs {
     /// that mix mirrored specimens); maps may then reverse orientation.
     #[arg(long)]
     reflections: bool,
-    /// The signal DTW aligns: the paper's curvature, or curvature at three scales.
+    /// The signal DTW aligns: the paper's curvature, or curvature at two scales.
     #[arg(long, value_enum, default_value_t = FeaturesArg::Curvature)]
     features: FeaturesArg,
     /// DTW step penalty: added to every cell of a warping path (in units of curvature ×
@@ -82,7 +82,7 @@ struct InputArgs {
 enum FeaturesArg {
     /// Curvature smoothed at --smoothing (the paper).
     Curvature,
-    /// Curvature at --smoothing, 4x and 16x it, compared by the L1 distance.
+    /// Curvature at --smoothing and at 4x it, compared by the L1 distance (better on part-based outlines such as planforms).
     Multiscale,
 }
 
