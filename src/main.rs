@@ -82,7 +82,8 @@ struct InputArgs {
 enum FeaturesArg {
     /// Curvature smoothed at --smoothing (the paper).
     Curvature,
-    /// Curvature at --smoothing and at 4x it, compared by the L1 distance (better on part-based outlines such as planforms).
+    /// Curvature at --smoothing and at 4x it, compared by the L1 distance (better on
+    /// part-based outlines such as planforms).
     Multiscale,
 }
 
