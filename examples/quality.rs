@@ -47,8 +47,13 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         ),
         (
             "multiscale + step penalty 2",
-            base.with_step_penalty(2.0)
+            base.clone()
+                .with_step_penalty(2.0)
                 .with_features(Features::MultiScale),
+        ),
+        (
+            "turning + step penalty 2",
+            base.with_step_penalty(2.0).with_features(Features::Turning),
         ),
     ]
 }

@@ -135,8 +135,9 @@ pub fn pairwise_dtw(signals: &[Vec<f64>], on_pair: &(dyn Fn() + Sync)) -> Pairwi
 /// penalty (`step_penalty`, see [`CyclicDtw::with_step_penalty`]).
 ///
 /// A mirrored outline, re-oriented counter-clockwise, runs backwards with the same curvature,
-/// so its signal is the target's read in reverse; a path found against it is turned back into
-/// indices of the target, giving an orientation-reversing map. Straight wins ties.
+/// so its signal is the target's read in reverse (each sample [`Sample::mirrored`]); a path
+/// found against it is turned back into indices of the target, giving an
+/// orientation-reversing map. Straight wins ties.
 pub fn pairwise_dtw_with<S: Sample>(
     signals: &[Vec<S>],
     reflections: bool,
@@ -174,7 +175,7 @@ pub fn pairwise_dtw_on<S: Sample>(
             |dtw, &(i, j)| {
                 let straight = dtw.align(&signals[i], &signals[j]);
                 let best = if reflections {
-                    let reversed: Vec<S> = signals[j].iter().rev().copied().collect();
+                    let reversed: Vec<S> = signals[j].iter().rev().map(|s| s.mirrored()).collect();
                     let mirrored = dtw.align(&signals[i], &reversed);
                     if mirrored.cost < straight.cost {
                         let (forward, backward) = mirrored.maps();

@@ -1,9 +1,13 @@
-//! The feature signals cyclic DTW aligns: the paper's single-scale curvature, or curvature
-//! at several scales, which tells a wing tip from a stabilizer tip when both bend alike up
-//! close but not from afar.
+//! The feature signals cyclic DTW aligns: the paper's single-scale curvature; curvature at
+//! several scales, which tells a wing tip from a stabilizer tip when both bend alike up close
+//! but not from afar; or curvature with the turning function, which also says how far along
+//! the outline's turning a point lies, and so places points along straight stretches, where
+//! curvature is zero and says nothing.
 
-use crate::curvature::curvature;
+use crate::curvature::{curvature, turning_angles};
+use crate::dtw::Sample;
 use crate::Shape;
+use std::f64::consts::TAU;
 
 /// How many scales [`Features::MultiScale`] uses. Two: a third at 16σ made maps worse on
 /// every family of collections measured (docs/quality.md), since at that width curvature
@@ -12,6 +16,12 @@ pub const SCALES: usize = 2;
 
 /// Each scale of [`Features::MultiScale`] is this many times the previous one.
 pub const SCALE_STEP: f64 = 4.0;
+
+/// Weight of the turning function against curvature in [`Features::Turning`]: a difference of
+/// 1% of a full turn (3.6°) costs as much as a curvature difference of 0.4 (a circle's being
+/// 1). Chosen on planforms 1–5 among 1–160 (docs/quality.md); 25 and 80 were within noise of
+/// it, 10 and below let clusters of designs settle off.
+pub const TURNING_WEIGHT: f64 = 40.0;
 
 /// Which signal DTW aligns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -25,6 +35,12 @@ pub enum Features {
     /// one still dominates and the coarse one breaks its ties (docs/quality.md: weighting the
     /// coarse channel by 0.5, 0.75, 1.5 or 2 instead made maps worse).
     MultiScale,
+    /// Curvature smoothed at σ, and the turning function weighted by [`TURNING_WEIGHT`]: at each
+    /// point, the outline's total turning up to there less a circle's, in turns, less its mean
+    /// over the outline ([`turning_function`]). Compared by the L1 distance. Better than
+    /// [`Features::MultiScale`] on planforms (label error), worse than curvature on bent
+    /// organic outlines, whose bends shift the turning of everything after them.
+    Turning,
 }
 
 impl Features {
@@ -33,8 +49,65 @@ impl Features {
         match self {
             Features::Curvature => "curvature",
             Features::MultiScale => "multiscale",
+            Features::Turning => "turning",
         }
     }
+}
+
+/// One sample of a [`Features::Turning`] signal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurningSample {
+    /// Curvature κ · L / 2π, smoothed at σ.
+    pub curvature: f64,
+    /// The turning function times [`TURNING_WEIGHT`].
+    pub turning: f64,
+}
+
+impl Sample for TurningSample {
+    #[inline(always)]
+    fn cost(self, other: Self) -> f64 {
+        (self.curvature - other.curvature).abs() + (self.turning - other.turning).abs()
+    }
+
+    /// Read backwards, the turning up to a point becomes the turning after it: the turning
+    /// function changes sign (exactly, with the half-sample convention of
+    /// [`turning_function`]).
+    #[inline(always)]
+    fn mirrored(self) -> Self {
+        TurningSample {
+            curvature: self.curvature,
+            turning: -self.turning,
+        }
+    }
+}
+
+/// The turning function of a closed outline, in turns: at point i, the turning angles of the
+/// points before it plus half of its own, over 2π, less i / N (a circle's), less the mean of
+/// all N values.
+///
+/// The first point's turning is arbitrary, and removing the mean removes it: starting the
+/// outline elsewhere shifts the values cyclically, rotating or scaling it changes nothing. On
+/// a simple counter-clockwise outline the angles sum to 2π, so the values return to where
+/// they began and the signal is periodic; read backwards it is the same signal negated.
+///
+/// # Complexity
+/// O(N).
+pub fn turning_function(shape: &Shape) -> Vec<f64> {
+    let angles = turning_angles(shape);
+    let n = angles.len() as f64;
+    let mut before = 0.0;
+    let mut values: Vec<f64> = angles
+        .iter()
+        .map(|&a| {
+            let step = a / TAU - 1.0 / n;
+            let value = before + 0.5 * step;
+            before += step;
+            value
+        })
+        .collect();
+    let mean = values.iter().sum::<f64>() / n.max(1.0);
+    values.iter_mut().for_each(|v| *v -= mean);
+    values
 }
 
 /// A shape's feature signal, one sample per point.
@@ -44,6 +117,8 @@ pub enum Signal {
     Curvature(Vec<f64>),
     /// [`Features::MultiScale`], finest scale first.
     MultiScale(Vec<[f64; SCALES]>),
+    /// [`Features::Turning`].
+    Turning(Vec<TurningSample>),
 }
 
 impl Signal {
@@ -62,6 +137,16 @@ impl Signal {
                         .collect(),
                 )
             }
+            Features::Turning => Signal::Turning(
+                curvature(shape, smoothing)
+                    .into_iter()
+                    .zip(turning_function(shape))
+                    .map(|(curvature, turning)| TurningSample {
+                        curvature,
+                        turning: TURNING_WEIGHT * turning,
+                    })
+                    .collect(),
+            ),
         }
     }
 
@@ -70,23 +155,33 @@ impl Signal {
         match self {
             Signal::Curvature(values) => values.clone(),
             Signal::MultiScale(values) => values.iter().map(|v| v[0]).collect(),
+            Signal::Turning(values) => values.iter().map(|v| v.curvature).collect(),
         }
     }
 
-    /// The samples of a single-scale signal; `None` for a multi-scale one.
+    /// The samples of a single-scale signal; `None` for the others.
     pub fn as_curvature(&self) -> Option<&[f64]> {
         match self {
             Signal::Curvature(values) => Some(values),
-            Signal::MultiScale(_) => None,
+            _ => None,
+        }
+    }
+
+    /// The samples of a [`Features::Turning`] signal; `None` for the others.
+    pub fn as_turning(&self) -> Option<&[TurningSample]> {
+        match self {
+            Signal::Turning(values) => Some(values),
+            _ => None,
         }
     }
 
     /// The samples as multi-scale vectors: a single-scale signal repeats its value at every
-    /// scale, so a collection mixing both kinds still compares like with like.
+    /// scale, and a turning signal its curvature, so a collection mixing kinds still compares
+    /// like with like.
     pub fn to_multi_scale(&self) -> Vec<[f64; SCALES]> {
         match self {
-            Signal::Curvature(values) => values.iter().map(|&v| [v; SCALES]).collect(),
             Signal::MultiScale(values) => values.clone(),
+            other => other.curvature().into_iter().map(|v| [v; SCALES]).collect(),
         }
     }
 
@@ -95,6 +190,7 @@ impl Signal {
         match self {
             Signal::Curvature(values) => values.len(),
             Signal::MultiScale(values) => values.len(),
+            Signal::Turning(values) => values.len(),
         }
     }
 
@@ -159,5 +255,103 @@ mod tests {
         for (p, v) in values.iter().enumerate() {
             assert_eq!(*v, [fine[p], coarse[p]]);
         }
+    }
+
+    /// A lattice polygon of perimeter 16: at 64 points every sample is on a quarter unit, and
+    /// its corners are samples 0, 20, 28, 36, 40, 48, 56 and 60, two of them reflex (36, 56).
+    fn lattice() -> crate::Contour {
+        crate::Contour::from_xy(&[
+            (0.0, 0.0),
+            (5.0, 0.0),
+            (5.0, 2.0),
+            (3.0, 2.0),
+            (3.0, 3.0),
+            (1.0, 3.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+        ])
+    }
+
+    #[test]
+    fn the_turning_function_falls_along_sides_and_jumps_at_corners() {
+        // Worked by hand from the definition: v[i+1] − v[i] is half of the two samples'
+        // steps, each a/2π − 1/N, with a = ±π/2 at a corner and 0 elsewhere.
+        let v = turning_function(&crate::resample(&lattice(), 64));
+        let quarter = |i: usize| match i {
+            0 | 20 | 28 | 40 | 48 | 60 => 0.25,
+            36 | 56 => -0.25,
+            _ => 0.0,
+        };
+        for i in 0..64 {
+            let expected = 0.5 * (quarter(i) + quarter((i + 1) % 64)) - 1.0 / 64.0;
+            let step = v[(i + 1) % 64] - v[i];
+            assert!((step - expected).abs() < 1e-12, "{i}: {step} vs {expected}");
+        }
+        assert!(v.iter().sum::<f64>().abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_circle_has_a_flat_turning_function() {
+        let Signal::Turning(values) = Signal::of(&circle(128, 2.0), Features::Turning, 0.01) else {
+            panic!("turning signal expected");
+        };
+        for v in values {
+            assert!(
+                (v.curvature - 1.0).abs() < 1e-3 && v.turning.abs() < 1e-9,
+                "{v:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn another_start_shifts_the_turning_signal() {
+        // Started at its third corner (arc length 7), the polygon has the same samples 28
+        // places later, and the turning function, having lost its arbitrary origin with
+        // its mean, shifts with them.
+        let a = Signal::of(&crate::resample(&lattice(), 64), Features::Turning, 0.01);
+        let b = Signal::of(
+            &crate::resample(&lattice().rotate_start(2), 64),
+            Features::Turning,
+            0.01,
+        );
+        let (a, b) = (a.as_turning().unwrap(), b.as_turning().unwrap());
+        for p in 0..64 {
+            let q = &b[(p + 64 - 28) % 64];
+            assert!((a[p].curvature - q.curvature).abs() < 1e-12);
+            assert!((a[p].turning - q.turning).abs() < 1e-12, "{p}");
+        }
+    }
+
+    #[test]
+    fn a_mirror_image_read_backwards_has_the_mirrored_samples() {
+        // Mirrored in x and run backwards to stay counter-clockwise, from the same first
+        // vertex: its sample i is the original's sample (64 − i) mod 64.
+        let mirror = crate::Contour::from_xy(
+            &[(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 3.0)]
+                .into_iter()
+                .chain([(3.0, 3.0), (3.0, 2.0), (5.0, 2.0), (5.0, 0.0)])
+                .map(|(x, y)| (-x, y))
+                .collect::<Vec<_>>(),
+        );
+        let a = Signal::of(&crate::resample(&lattice(), 64), Features::Turning, 0.0);
+        let m = Signal::of(&crate::resample(&mirror, 64), Features::Turning, 0.0);
+        let (a, m) = (a.as_turning().unwrap(), m.as_turning().unwrap());
+        for i in 0..64 {
+            let expected = a[(64 - i) % 64].mirrored();
+            assert!((m[i].curvature - expected.curvature).abs() < 1e-9, "{i}");
+            assert!((m[i].turning - expected.turning).abs() < 1e-9, "{i}");
+        }
+        // So matching the mirror image with reflections finds the orientation-reversing map
+        // at no cost; without the sign change it would cost something.
+        let signals = [a.to_vec(), m.to_vec()];
+        let p = crate::collection::pairwise_dtw_with(&signals, true, 0.0, &|| {});
+        assert!(p.costs[1] < 1e-9, "{}", p.costs[1]);
+        let map = p.maps.get(0, 1).unwrap();
+        for i in 0..64u32 {
+            assert_eq!(map.apply(i), (64 - i) % 64);
+        }
+        let unsigned: Vec<TurningSample> = m.iter().rev().copied().collect();
+        let alignment = crate::dtw::align_cyclic(a, &unsigned);
+        assert!(alignment.cost > 1.0, "{}", alignment.cost);
     }
 }

@@ -64,7 +64,8 @@ struct InputArgs {
     /// that mix mirrored specimens); maps may then reverse orientation.
     #[arg(long)]
     reflections: bool,
-    /// The signal DTW aligns: the paper's curvature, or curvature at two scales.
+    /// The signal DTW aligns: the paper's curvature, curvature at two scales, or curvature
+    /// with the turning function.
     #[arg(long, value_enum, default_value_t = FeaturesArg::Curvature)]
     features: FeaturesArg,
     /// DTW step penalty: added to every cell of a warping path (in units of curvature ×
@@ -85,6 +86,9 @@ enum FeaturesArg {
     /// Curvature at --smoothing and at 4x it, compared by the L1 distance (better on
     /// part-based outlines such as planforms).
     Multiscale,
+    /// Curvature and the turning function (total turning up to each point less a circle's),
+    /// compared by the L1 distance (the best on planforms; worse on bent organic outlines).
+    Turning,
 }
 
 impl FeaturesArg {
@@ -92,6 +96,7 @@ impl FeaturesArg {
         match self {
             FeaturesArg::Curvature => Features::Curvature,
             FeaturesArg::Multiscale => Features::MultiScale,
+            FeaturesArg::Turning => Features::Turning,
         }
     }
 }

@@ -4,7 +4,7 @@ use crate::collection::pairwise_dtw_on;
 use crate::consistency::{improve_with, ImproveOptions, Improvement, Method, Observer};
 use crate::curvature::DEFAULT_SMOOTHING;
 use crate::eval::{evaluate, Accuracy, Truth};
-use crate::features::{Features, Signal};
+use crate::features::{Features, Signal, TurningSample};
 use crate::io::Collection;
 use crate::{resample, Error, MapCollection, Metric, PairwiseMaps, Result, Shape};
 use std::time::Instant;
@@ -366,9 +366,14 @@ pub fn match_pairs(
         .iter()
         .map(|s| s.signal.as_curvature().map(<[f64]>::to_vec))
         .collect();
-    let maps = match scalar {
-        Some(signals) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
-        None => {
+    let turning: Option<Vec<Vec<TurningSample>>> = shapes
+        .iter()
+        .map(|s| s.signal.as_turning().map(<[TurningSample]>::to_vec))
+        .collect();
+    let maps = match (scalar, turning) {
+        (Some(signals), _) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
+        (None, Some(signals)) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
+        (None, None) => {
             let signals: Vec<_> = shapes.iter().map(|s| s.signal.to_multi_scale()).collect();
             pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair)
         }

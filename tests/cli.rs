@@ -391,6 +391,16 @@ fn front_end_options_are_checked_and_recorded() {
         serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["options"]["features"], "multiscale");
     assert_eq!(summary["options"]["step_penalty"], 0.5);
+    let turning = tmp.path().join("turning");
+    run(
+        &input,
+        &turning,
+        &["--features", "turning", "--reflections", "--no-render"],
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&fs::read(turning.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["options"]["features"], "turning");
+    assert_eq!(summary["options"]["reflections"], true);
     // A sparse map graph: fewer pairs matched, every ordered pair's final map written.
     let sparse = tmp.path().join("sparse");
     run(&input, &sparse, &["--neighbors", "2", "--no-render"]);

@@ -273,6 +273,46 @@ fn near(image: &Image, at: (f32, f32), color: Color, radius: i64, tolerance: u8)
 }
 
 #[test]
+fn a_legend_too_wide_for_one_row_wraps_inside_the_chart() {
+    let mut chart = LineChart::new("Seven long series", "x", "y");
+    for k in 0..7 {
+        let label = format!("configuration number {k} + step penalty 2");
+        chart = chart.with_series(Series::new(label, render::category(k), vec![(0.0, 0.0)]));
+    }
+    let (w, h) = (900, 400);
+    let image = chart.to_image(w, h);
+    let frame = chart.frame(Rect::new(0.0, 0.0, w as f32, h as f32));
+    let ink = |x: u32, y: u32| image.pixel(x, y) != Some(render::BACKGROUND);
+    // Below the title and above the plot area: the legend, whose ink stays 4 pixels inside
+    // the chart, in more than one row (the plot area moved down to make room).
+    let band = 34..frame.area.y as u32 - 2;
+    let columns: Vec<u32> = (0..w)
+        .filter(|&x| band.clone().any(|y| ink(x, y)))
+        .collect();
+    let (first, last) = (columns[0], *columns.last().unwrap());
+    assert!(
+        first >= 4 && last < w - 4,
+        "legend ink from {first} to {last}"
+    );
+    let rows = band
+        .filter(|&y| (0..w).any(|x| ink(x, y)))
+        .fold((0, None), |(count, previous), y| match previous {
+            Some(p) if y == p + 1 => (count, Some(y)),
+            _ => (count + 1, Some(y)),
+        })
+        .0;
+    assert!(rows >= 2, "{rows} rows of legend ink");
+    // Every series' colour shows up in the legend.
+    for k in 0..7 {
+        let colour = render::category(k);
+        assert!(
+            (0..w).any(|x| (34..frame.area.y as u32).any(|y| image.pixel(x, y) == Some(colour))),
+            "series {k} in the legend"
+        );
+    }
+}
+
+#[test]
 fn line_plot_puts_known_points_at_expected_pixels() {
     let red = Color::hex(0xD55E00);
     let chart = LineChart::new("A known diagonal", "x value", "y value")

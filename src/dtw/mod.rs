@@ -36,6 +36,14 @@ use crate::ContourMap;
 pub trait Sample: Copy + Send + Sync {
     /// The cost of matching `self` with `other`: symmetric, ≥ 0, 0 for equal samples.
     fn cost(self, other: Self) -> f64;
+
+    /// This sample as the mirrored outline has it, once that outline is read backwards to run
+    /// counter-clockwise again (`--reflections`). Curvature is unchanged, which is the default;
+    /// a signed quantity such as the turning function changes sign.
+    #[inline(always)]
+    fn mirrored(self) -> Self {
+        self
+    }
 }
 
 impl Sample for f64 {

@@ -193,13 +193,30 @@ pub struct LegendEntry {
     pub swatch: bool,
 }
 
-/// Width in pixels of a row of legend entries.
-fn legend_width(entries: &[LegendEntry]) -> f32 {
+/// Width in pixels of a row of legend entries at the full text size.
+pub(crate) fn legend_width(entries: &[LegendEntry]) -> f32 {
     entries
         .iter()
         .map(|e| 30.0 + text::width(&e.label, LABEL_SIZE, false) + 18.0)
         .sum::<f32>()
         - 18.0
+}
+
+/// `entries` split, in order, into rows at most `max_width` wide at the full text size (an
+/// entry wider than that alone gets a row, which [`draw_legend`] shrinks).
+pub(crate) fn legend_rows(entries: &[LegendEntry], max_width: f32) -> Vec<&[LegendEntry]> {
+    let mut rows = Vec::new();
+    let mut start = 0;
+    for end in 1..=entries.len() {
+        if end - start > 1 && legend_width(&entries[start..end]) > max_width {
+            rows.push(&entries[start..end - 1]);
+            start = end - 1;
+        }
+    }
+    if start < entries.len() {
+        rows.push(&entries[start..]);
+    }
+    rows
 }
 
 /// Draws `entries` in one row centred on (`center_x`, `middle_y`), shrinking the text if the

@@ -151,12 +151,27 @@ impl LineChart {
         axes::nice_range(lo, hi, integer)
     }
 
+    /// The legend's entries, one per series; none for a single series.
+    fn legend(&self) -> Vec<LegendEntry> {
+        if self.series.len() < 2 {
+            return Vec::new();
+        }
+        self.series
+            .iter()
+            .map(|s| LegendEntry {
+                label: s.label.clone(),
+                color: s.color,
+                dashed: s.dashed,
+                swatch: false,
+            })
+            .collect()
+    }
+
     /// Where the plot area lies when the chart is drawn into `bounds`, and what it shows.
     pub fn frame(&self, bounds: Rect) -> Frame {
         let (left, mut top, right, bottom) = MARGINS;
-        if self.series.len() > 1 {
-            top += LEGEND_ROW;
-        }
+        let legend = self.legend();
+        top += LEGEND_ROW * axes::legend_rows(&legend, bounds.width - 16.0).len() as f32;
         Frame {
             area: bounds.inset(left, top, right, bottom),
             x: self
@@ -179,22 +194,23 @@ impl LineChart {
                 .bold()
                 .anchored(HAlign::Center, VAlign::Top),
         );
-        if self.series.len() > 1 {
-            let entries: Vec<LegendEntry> = self
-                .series
-                .iter()
-                .map(|s| LegendEntry {
-                    label: s.label.clone(),
-                    color: s.color,
-                    dashed: s.dashed,
-                    swatch: false,
-                })
-                .collect();
+        let legend = self.legend();
+        for (k, row) in axes::legend_rows(&legend, bounds.width - 16.0)
+            .into_iter()
+            .enumerate()
+        {
+            // Centred over the plot area, unless the row is wider than that: then over the
+            // whole chart, so that it stays inside it.
+            let center = if axes::legend_width(row) <= frame.area.width {
+                frame.area.x + frame.area.width / 2.0
+            } else {
+                bounds.x + bounds.width / 2.0
+            };
             axes::draw_legend(
                 surface,
-                &entries,
-                frame.area.x + frame.area.width / 2.0,
-                bounds.y + MARGINS.1 + 4.0,
+                row,
+                center,
+                bounds.y + MARGINS.1 + 4.0 + LEGEND_ROW * k as f32,
                 bounds.width - 16.0,
             );
         }
