@@ -19,8 +19,8 @@ pub const SCALE_STEP: f64 = 4.0;
 
 /// Weight of the turning function against curvature in [`Features::Turning`]: a difference of
 /// 1% of a full turn (3.6°) costs as much as a curvature difference of 0.4 (a circle's being
-/// 1). Chosen on planforms 1–5 among 1–160 (docs/quality.md); 25 and 80 were within noise of
-/// it, 10 and below let clusters of designs settle off.
+/// 1). Chosen on planforms 1–5 among 1–160 (docs/quality.md): 25 and 80 were within noise of
+/// it; at 10 and below 1–5% of the maps stayed wrong, at 160 the label error rose.
 pub const TURNING_WEIGHT: f64 = 40.0;
 
 /// Which signal DTW aligns.
@@ -88,7 +88,8 @@ impl Sample for TurningSample {
 /// The first point's turning is arbitrary, and removing the mean removes it: starting the
 /// outline elsewhere shifts the values cyclically, rotating or scaling it changes nothing. On
 /// a simple counter-clockwise outline the angles sum to 2π, so the values return to where
-/// they began and the signal is periodic; read backwards it is the same signal negated.
+/// they began and the signal is periodic; read backwards it is the same signal negated. (On an
+/// outline that crosses itself they need not, and the signal jumps where the outline starts.)
 ///
 /// # Complexity
 /// O(N).
