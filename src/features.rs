@@ -258,39 +258,6 @@ mod tests {
         }
     }
 
-    /// A lattice polygon of perimeter 16: at 64 points every sample is on a quarter unit, and
-    /// its corners are samples 0, 20, 28, 36, 40, 48, 56 and 60, two of them reflex (36, 56).
-    fn lattice() -> crate::Contour {
-        crate::Contour::from_xy(&[
-            (0.0, 0.0),
-            (5.0, 0.0),
-            (5.0, 2.0),
-            (3.0, 2.0),
-            (3.0, 3.0),
-            (1.0, 3.0),
-            (1.0, 1.0),
-            (0.0, 1.0),
-        ])
-    }
-
-    #[test]
-    fn the_turning_function_falls_along_sides_and_jumps_at_corners() {
-        // Worked by hand from the definition: v[i+1] − v[i] is half of the two samples'
-        // steps, each a/2π − 1/N, with a = ±π/2 at a corner and 0 elsewhere.
-        let v = turning_function(&crate::resample(&lattice(), 64));
-        let quarter = |i: usize| match i {
-            0 | 20 | 28 | 40 | 48 | 60 => 0.25,
-            36 | 56 => -0.25,
-            _ => 0.0,
-        };
-        for i in 0..64 {
-            let expected = 0.5 * (quarter(i) + quarter((i + 1) % 64)) - 1.0 / 64.0;
-            let step = v[(i + 1) % 64] - v[i];
-            assert!((step - expected).abs() < 1e-12, "{i}: {step} vs {expected}");
-        }
-        assert!(v.iter().sum::<f64>().abs() < 1e-12);
-    }
-
     #[test]
     fn a_circle_has_a_flat_turning_function() {
         let Signal::Turning(values) = Signal::of(&circle(128, 2.0), Features::Turning, 0.01) else {
@@ -302,57 +269,5 @@ mod tests {
                 "{v:?}"
             );
         }
-    }
-
-    #[test]
-    fn another_start_shifts_the_turning_signal() {
-        // Started at its third corner (arc length 7), the polygon has the same samples 28
-        // places later, and the turning function, having lost its arbitrary origin with
-        // its mean, shifts with them.
-        let a = Signal::of(&crate::resample(&lattice(), 64), Features::Turning, 0.01);
-        let b = Signal::of(
-            &crate::resample(&lattice().rotate_start(2), 64),
-            Features::Turning,
-            0.01,
-        );
-        let (a, b) = (a.as_turning().unwrap(), b.as_turning().unwrap());
-        for p in 0..64 {
-            let q = &b[(p + 64 - 28) % 64];
-            assert!((a[p].curvature - q.curvature).abs() < 1e-12);
-            assert!((a[p].turning - q.turning).abs() < 1e-12, "{p}");
-        }
-    }
-
-    #[test]
-    fn a_mirror_image_read_backwards_has_the_mirrored_samples() {
-        // Mirrored in x and run backwards to stay counter-clockwise, from the same first
-        // vertex: its sample i is the original's sample (64 − i) mod 64.
-        let mirror = crate::Contour::from_xy(
-            &[(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 3.0)]
-                .into_iter()
-                .chain([(3.0, 3.0), (3.0, 2.0), (5.0, 2.0), (5.0, 0.0)])
-                .map(|(x, y)| (-x, y))
-                .collect::<Vec<_>>(),
-        );
-        let a = Signal::of(&crate::resample(&lattice(), 64), Features::Turning, 0.0);
-        let m = Signal::of(&crate::resample(&mirror, 64), Features::Turning, 0.0);
-        let (a, m) = (a.as_turning().unwrap(), m.as_turning().unwrap());
-        for i in 0..64 {
-            let expected = a[(64 - i) % 64].mirrored();
-            assert!((m[i].curvature - expected.curvature).abs() < 1e-9, "{i}");
-            assert!((m[i].turning - expected.turning).abs() < 1e-9, "{i}");
-        }
-        // So matching the mirror image with reflections finds the orientation-reversing map
-        // at no cost; without the sign change it would cost something.
-        let signals = [a.to_vec(), m.to_vec()];
-        let p = crate::collection::pairwise_dtw_with(&signals, true, 0.0, &|| {});
-        assert!(p.costs[1] < 1e-9, "{}", p.costs[1]);
-        let map = p.maps.get(0, 1).unwrap();
-        for i in 0..64u32 {
-            assert_eq!(map.apply(i), (64 - i) % 64);
-        }
-        let unsigned: Vec<TurningSample> = m.iter().rev().copied().collect();
-        let alignment = crate::dtw::align_cyclic(a, &unsigned);
-        assert!(alignment.cost > 1.0, "{}", alignment.cost);
     }
 }

@@ -1,11 +1,14 @@
 //! Cyclic DTW: exactness against brute force, planted shifts, and invariance of the maps under
-//! similarity transforms, on random signals and real outlines.
+//! similarity transforms, on random signals and real outlines; the turning-function signal's
+//! known values, start invariance and mirror image.
 
 mod common;
 
+use contourmaps::collection::pairwise_dtw_with;
 use contourmaps::dtw::{
-    align_cyclic, align_cyclic_brute_force, align_cyclic_brute_force_penalized, CyclicDtw,
+    align_cyclic, align_cyclic_brute_force, align_cyclic_brute_force_penalized, CyclicDtw, Sample,
 };
+use contourmaps::features::{turning_function, Features, Signal, TurningSample};
 use contourmaps::{curvature, resample, Contour};
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -145,12 +148,11 @@ fn similarity_transforms_change_no_map() {
     }
 }
 
-#[test]
-fn contour_with_a_cyclic_shift_of_itself_maps_exactly() {
-    // A lattice polygon of perimeter 16 resampled at 64 points lands on exact quarter units,
-    // so starting it at its third corner (arc length 7) gives the same points 28 places later:
-    // the alignment is exact and the map is that shift.
-    let c = Contour::from_xy(&[
+/// A lattice polygon of perimeter 16: resampled at 64 points every sample lands on an exact
+/// quarter unit, and its corners are samples 0, 20, 28, 36, 40, 48, 56 and 60, two of them
+/// reflex (36, 56).
+fn lattice() -> Contour {
+    Contour::from_xy(&[
         (0.0, 0.0),
         (5.0, 0.0),
         (5.0, 2.0),
@@ -159,9 +161,15 @@ fn contour_with_a_cyclic_shift_of_itself_maps_exactly() {
         (1.0, 3.0),
         (1.0, 1.0),
         (0.0, 1.0),
-    ]);
-    let a = signal(&c, 64);
-    let b = signal(&c.rotate_start(2), 64);
+    ])
+}
+
+#[test]
+fn contour_with_a_cyclic_shift_of_itself_maps_exactly() {
+    // Started at its third corner (arc length 7), the lattice polygon gives the same points
+    // 28 places later: the alignment is exact and the map is that shift.
+    let a = signal(&lattice(), 64);
+    let b = signal(&lattice().rotate_start(2), 64);
     let alignment = align_cyclic(&a, &b);
     assert!(alignment.cost < 1e-9);
     let (ab, ba) = alignment.maps();
@@ -169,6 +177,75 @@ fn contour_with_a_cyclic_shift_of_itself_maps_exactly() {
         assert_eq!(ab.apply(p), (p + 64 - 28) % 64);
         assert_eq!(ba.apply(ab.apply(p)), p);
     }
+}
+
+#[test]
+fn the_turning_function_falls_along_sides_and_jumps_at_corners() {
+    // Worked by hand from the definition: v[i+1] − v[i] is half of the two samples' steps,
+    // each a/2π − 1/N, with a = ±π/2 at a corner and 0 elsewhere.
+    let v = turning_function(&resample(&lattice(), 64));
+    let quarter = |i: usize| match i {
+        0 | 20 | 28 | 40 | 48 | 60 => 0.25,
+        36 | 56 => -0.25,
+        _ => 0.0,
+    };
+    for i in 0..64 {
+        let expected = 0.5 * (quarter(i) + quarter((i + 1) % 64)) - 1.0 / 64.0;
+        let step = v[(i + 1) % 64] - v[i];
+        assert!((step - expected).abs() < 1e-12, "{i}: {step} vs {expected}");
+    }
+    assert!(v.iter().sum::<f64>().abs() < 1e-12);
+}
+
+#[test]
+fn another_start_shifts_the_turning_signal() {
+    // The same 28-sample shift: the turning function, having lost its arbitrary origin with
+    // its mean, shifts with the points.
+    let a = Signal::of(&resample(&lattice(), 64), Features::Turning, 0.01);
+    let b = Signal::of(
+        &resample(&lattice().rotate_start(2), 64),
+        Features::Turning,
+        0.01,
+    );
+    let (a, b) = (a.as_turning().unwrap(), b.as_turning().unwrap());
+    for p in 0..64 {
+        let q = &b[(p + 64 - 28) % 64];
+        assert!((a[p].curvature - q.curvature).abs() < 1e-12);
+        assert!((a[p].turning - q.turning).abs() < 1e-12, "{p}");
+    }
+}
+
+#[test]
+fn a_mirror_image_read_backwards_has_the_mirrored_turning_samples() {
+    // Mirrored in x and run backwards to stay counter-clockwise, from the same first vertex:
+    // its sample i is the original's sample (64 − i) mod 64.
+    let mirror = Contour::from_xy(
+        &[(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 3.0)]
+            .into_iter()
+            .chain([(3.0, 3.0), (3.0, 2.0), (5.0, 2.0), (5.0, 0.0)])
+            .map(|(x, y)| (-x, y))
+            .collect::<Vec<_>>(),
+    );
+    let a = Signal::of(&resample(&lattice(), 64), Features::Turning, 0.0);
+    let m = Signal::of(&resample(&mirror, 64), Features::Turning, 0.0);
+    let (a, m) = (a.as_turning().unwrap(), m.as_turning().unwrap());
+    for i in 0..64 {
+        let expected = a[(64 - i) % 64].mirrored();
+        assert!((m[i].curvature - expected.curvature).abs() < 1e-9, "{i}");
+        assert!((m[i].turning - expected.turning).abs() < 1e-9, "{i}");
+    }
+    // So matching the mirror image with reflections finds the orientation-reversing map at no
+    // cost; without the sign change it would cost something.
+    let signals = [a.to_vec(), m.to_vec()];
+    let p = pairwise_dtw_with(&signals, true, 0.0, &|| {});
+    assert!(p.costs[1] < 1e-9, "{}", p.costs[1]);
+    let map = p.maps.get(0, 1).unwrap();
+    for i in 0..64u32 {
+        assert_eq!(map.apply(i), (64 - i) % 64);
+    }
+    let unsigned: Vec<TurningSample> = m.iter().rev().copied().collect();
+    let alignment = align_cyclic(a, &unsigned);
+    assert!(alignment.cost > 1.0, "{}", alignment.cost);
 }
 
 /// One peak in `a`, a three-sample plateau in `b`: plain DTW matches the peak to the whole
