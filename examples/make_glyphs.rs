@@ -10,11 +10,13 @@
 //!
 //! Writes `OUT/L/L-01.csv` for each letter L, in the MPEG-7 files' format (`x,y` header, y
 //! down): the glyph's largest contour (its outer boundary; holes and the dots of other
-//! letters are dropped), with every Bézier segment flattened into 8 pieces. The default
-//! letters leave out those with a half-turn symmetry (H, I, N, O, S, X, Z), whose maps no
-//! curvature-based method can tell from their turned twins.
+//! letters are dropped), every Bézier segment sampled at 8 equal steps of its parameter
+//! (lyon's, as the SVG reader uses). The default letters leave out those with a half-turn
+//! symmetry (H, I, N, O, S, X, Z), whose maps no curvature-based method can tell from their
+//! turned twins.
 
 use ab_glyph::{Font, FontRef, OutlineCurve};
+use lyon_path::geom::{point, CubicBezierSegment, Point, QuadraticBezierSegment};
 use nalgebra::Vector2;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -25,38 +27,37 @@ const PIECES: usize = 8;
 /// The glyph's contours as closed polygons: a new contour starts wherever a curve does not
 /// begin where the previous one ended.
 fn contours(curves: &[OutlineCurve]) -> Vec<Vec<Vector2<f64>>> {
-    let v = |p: ab_glyph::Point| Vector2::new(p.x as f64, p.y as f64);
-    let pieces = |f: &dyn Fn(f64) -> Vector2<f64>| -> Vec<Vector2<f64>> {
-        (1..=PIECES).map(|k| f(k as f64 / PIECES as f64)).collect()
+    let p = |q: ab_glyph::Point| point(q.x as f64, q.y as f64);
+    let v = |q: Point<f64>| Vector2::new(q.x, q.y);
+    let pieces = |sample: &dyn Fn(f64) -> Point<f64>| -> Vec<Vector2<f64>> {
+        (1..=PIECES)
+            .map(|k| v(sample(k as f64 / PIECES as f64)))
+            .collect()
     };
     let mut all: Vec<Vec<Vector2<f64>>> = Vec::new();
     let mut last: Option<Vector2<f64>> = None;
     for curve in curves {
-        let (start, points) = match *curve {
-            OutlineCurve::Line(a, b) => (v(a), vec![v(b)]),
+        let (from, points) = match *curve {
+            OutlineCurve::Line(a, b) => (p(a), vec![v(p(b))]),
             OutlineCurve::Quad(a, b, c) => {
-                let (a, b, c) = (v(a), v(b), v(c));
-                (
-                    a,
-                    pieces(&|t| {
-                        a * ((1.0 - t) * (1.0 - t)) + b * (2.0 * (1.0 - t) * t) + c * (t * t)
-                    }),
-                )
+                let segment = QuadraticBezierSegment {
+                    from: p(a),
+                    ctrl: p(b),
+                    to: p(c),
+                };
+                (segment.from, pieces(&|t| segment.sample(t)))
             }
             OutlineCurve::Cubic(a, b, c, d) => {
-                let (a, b, c, d) = (v(a), v(b), v(c), v(d));
-                (
-                    a,
-                    pieces(&|t| {
-                        let u = 1.0 - t;
-                        a * (u * u * u)
-                            + b * (3.0 * u * u * t)
-                            + c * (3.0 * u * t * t)
-                            + d * (t * t * t)
-                    }),
-                )
+                let segment = CubicBezierSegment {
+                    from: p(a),
+                    ctrl1: p(b),
+                    ctrl2: p(c),
+                    to: p(d),
+                };
+                (segment.from, pieces(&|t| segment.sample(t)))
             }
         };
+        let start = v(from);
         if last.is_none_or(|p| (p - start).abs().sum() > 1e-3) {
             all.push(vec![start]);
         }

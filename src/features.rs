@@ -33,7 +33,8 @@ pub enum Features {
     /// Curvature at [`SCALES`] scales σ and σ·[`SCALE_STEP`] (σ the smoothing), compared by
     /// the L1 distance. Unweighted: smoothing already shrinks the coarse channel, so the fine
     /// one still dominates and the coarse one breaks its ties (docs/quality.md: weighting the
-    /// coarse channel by 0.5, 0.75, 1.5 or 2 instead made maps worse).
+    /// coarse channel by 0.5, 0.75, 1.5 or 2 instead made the planforms' maps worse; weights
+    /// below 1 trade planform accuracy for the warped silhouettes').
     MultiScale,
     /// Curvature smoothed at σ, and the turning function weighted by [`TURNING_WEIGHT`]: at each
     /// point, the outline's total turning up to there less a circle's, in turns, less its mean
