@@ -109,6 +109,10 @@ struct OptimizeArgs {
     /// Stop when the mean 3-cycle cost falls below this.
     #[arg(long, default_value_t = 1e-3)]
     threshold: f64,
+    /// Stop when every triangle's 3-cycle cost is within this many points' spacing (1/--points
+    /// of the perimeter each), the maps' sampling noise (0: never).
+    #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
+    noise_tolerance: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
     stall_tolerance: f64,
@@ -294,6 +298,11 @@ impl OptimizeArgs {
             "--stall-tolerance {}: expected a fraction in [0, 1)",
             self.stall_tolerance
         );
+        anyhow::ensure!(
+            self.noise_tolerance.is_finite() && self.noise_tolerance >= 0.0,
+            "--noise-tolerance {}: expected a number of points, 0 or more",
+            self.noise_tolerance
+        );
         if let Some(q) = self.noise_floor {
             anyhow::ensure!(
                 (0.0..1.0).contains(&q),
@@ -304,6 +313,7 @@ impl OptimizeArgs {
             .with_noise_floor(self.noise_floor)
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
+            .with_noise_tolerance(self.noise_tolerance)
             .with_stall_tolerance(self.stall_tolerance)
             .with_lp(
                 LpOptions::default()

@@ -428,6 +428,7 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "neighbors": result.options.neighbors,
             "max_iterations": result.options.improve.max_iterations,
             "consistency_threshold": result.options.improve.consistency_threshold,
+            "noise_tolerance": result.options.improve.noise_tolerance,
             "stall_tolerance": result.options.improve.stall_tolerance,
             "noise_floor": result.options.improve.noise_floor,
             "lp_generation": result.options.improve.lp.generation,

@@ -168,6 +168,7 @@ fn run_writes_every_file_of_the_contract() {
     let reasons = [
         "converged",
         "consistency below threshold",
+        "every triangle within noise",
         "consistency stalled",
         "iteration cap",
     ];

@@ -215,3 +215,35 @@ fn algorithm_one_stops_when_consistency_stalls() {
         "{c:?}"
     );
 }
+
+#[test]
+fn rounds_stop_once_every_triangle_is_within_noise() {
+    // Seven shapes, one map one point off: its 5 triangles cost one point's spacing (1/N), the
+    // other 30 nothing, all within the default 3 points. The collection is left as it is.
+    let n = 7;
+    let (maps, metrics) = collection(n, &[(0, 1, 1)]);
+    assert_eq!(
+        contourmaps::consistency::point_spacing(&maps),
+        1.0 / N as f64
+    );
+    let defaults = ImproveOptions::default();
+    let kept = improve(&maps, &metrics, &defaults, &mut Silent).unwrap();
+    assert_eq!(kept.stop, StopReason::WithinNoise);
+    assert_eq!(kept.iterations.len(), 1);
+    assert_eq!(kept.maps.get(0, 1), maps.get(0, 1));
+    // Without the check, Algorithm 1 reroutes the shifted map through a third shape.
+    let strict = ImproveOptions::default().with_noise_tolerance(0.0);
+    let repaired = improve(&maps, &metrics, &strict, &mut Silent).unwrap();
+    assert_eq!(repaired.stop, StopReason::Converged);
+    assert_eq!(repaired.maps.get(0, 1), Some(&ContourMap::identity(N)));
+    // A map four points off stands out of the noise, however many right maps dilute the
+    // mean C_γ (5 of the 35 triangles: a mean of 4/7 of a point): it is repaired.
+    let (maps, metrics) = collection(n, &[(0, 1, 4)]);
+    let result = improve(&maps, &metrics, &defaults, &mut Silent).unwrap();
+    assert_eq!(result.stop, StopReason::Converged);
+    assert_eq!(result.maps.get(0, 1), Some(&ContourMap::identity(N)));
+    // Shapes of different point counts: the mean of their spacings.
+    let mixed = MapCollection::new(vec![32, 64, 128]);
+    let expected = (1.0 / 32.0 + 1.0 / 64.0 + 1.0 / 128.0) / 3.0;
+    assert!((contourmaps::consistency::point_spacing(&mixed) - expected).abs() < 1e-15);
+}

@@ -31,6 +31,17 @@ pub struct ImproveOptions {
     ///
     /// Default value: 1e-3 (a quarter of one point's spacing at 256 points).
     pub consistency_threshold: f64,
+    /// Stop once every triangle's C_γ is within this many points' spacing (1/N of the
+    /// perimeter each, [`point_spacing`]): the maps then agree to within their sampling, and
+    /// a round would only trade right maps for compositions of right maps, whose small errors
+    /// add up. A wrong map stands out by far more (a landmark error of 0.05 is 13 points at
+    /// 256), and unlike a bound on the mean C_γ, one wrong map among many right ones keeps the
+    /// rounds going. 0 turns the check off. Chosen on the tuning collections of
+    /// docs/quality.md (2 and 3 tried): at 64–512 points it never made a mean worse and it
+    /// left fewer collections worse than their input maps.
+    ///
+    /// Default value: 3.
+    pub noise_tolerance: f64,
     /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
     /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
     /// outlines, rounds 5 to 10 replaced 100–300 maps each and moved the consistency by 0.03%).
@@ -67,6 +78,7 @@ impl Default for ImproveOptions {
         ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
+            noise_tolerance: 3.0,
             stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
@@ -86,6 +98,12 @@ impl ImproveOptions {
     /// Sets [`ImproveOptions::consistency_threshold`].
     pub fn with_consistency_threshold(mut self, value: f64) -> Self {
         self.consistency_threshold = value;
+        self
+    }
+
+    /// Sets [`ImproveOptions::noise_tolerance`] (in points; 0: off).
+    pub fn with_noise_tolerance(mut self, value: f64) -> Self {
+        self.noise_tolerance = value;
         self
     }
 
@@ -146,6 +164,8 @@ pub enum StopReason {
     Converged,
     /// The consistency fell below [`ImproveOptions::consistency_threshold`].
     Consistent,
+    /// Every triangle's C_γ is within [`ImproveOptions::noise_tolerance`] points' spacing.
+    WithinNoise,
     /// [`ImproveOptions::max_iterations`] rounds ran.
     IterationCap,
     /// The last round lowered the consistency by less than
@@ -161,6 +181,7 @@ impl StopReason {
         match self {
             StopReason::Converged => "converged",
             StopReason::Consistent => "consistency below threshold",
+            StopReason::WithinNoise => "every triangle within noise",
             StopReason::IterationCap => "iteration cap",
             StopReason::Stalled => "consistency stalled",
             StopReason::SinglePass => "single pass",
@@ -378,6 +399,7 @@ pub fn improve(
 ) -> Result<Improvement> {
     check_inputs(maps, metrics)?;
     let n = maps.shape_count();
+    let noise = options.noise_tolerance * point_spacing(maps);
     let mut current = maps.clone();
     let mut iterations = Vec::new();
     loop {
@@ -412,6 +434,8 @@ pub fn improve(
             Some(StopReason::Converged)
         } else if consistency < options.consistency_threshold {
             Some(StopReason::Consistent)
+        } else if noise > 0.0 && row.triangles.iter().all(|t| t.cost <= noise) {
+            Some(StopReason::WithinNoise)
         } else if stalled {
             Some(StopReason::Stalled)
         } else if k == options.max_iterations {
@@ -434,6 +458,17 @@ pub fn improve(
         iterations.push(row);
         current = next;
     }
+}
+
+/// The mean spacing of consecutive points in the metrics' units: the mean over the shapes of
+/// 1/N, since the metrics measure fractions of the perimeter and N points on a closed outline
+/// are 1/N of it apart on average, however they are spread.
+pub fn point_spacing(maps: &MapCollection) -> f64 {
+    let n = maps.shape_count();
+    (0..n)
+        .map(|i| 1.0 / maps.size(i).max(1) as f64)
+        .sum::<f64>()
+        / n.max(1) as f64
 }
 
 /// Checks that `maps` has both directions of every edge it has, and `metrics` fit its shapes.
