@@ -21,9 +21,11 @@
 use ab_glyph::{Font, FontRef, OutlineCurve, Point};
 use contourmaps::io::find_crossing;
 use nalgebra::Point2;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+#[path = "common/truth.rs"]
+mod truth;
+use truth::write_shape;
 #[path = "common/splitmix.rs"]
 mod splitmix;
 use splitmix::Rng;
@@ -229,28 +231,12 @@ fn write_letter(letter: char, masters: &[Vec<Segment>], out: &Path, count: usize
         written += 1;
         let start = rng.below(vertices.len());
         let name = format!("{letter}_{written:02}");
-        let mut outline = String::from("x,y\n");
-        for k in 0..vertices.len() {
-            let p = vertices[(start + k) % vertices.len()];
-            writeln!(outline, "{:.4},{:.4}", p.x, p.y).expect("string");
-        }
-        let mut labels = String::from("x,y,label\n");
-        for (p, part) in vertices.iter().zip(&part_of) {
-            writeln!(labels, "{:.4},{:.4},part_{}", p.x, p.y, part + 1).expect("string");
-        }
-        let mut landmarks = String::from("name,x,y\n");
-        for (k, segment) in blend.iter().enumerate() {
-            let p = segment[0];
-            writeln!(landmarks, "node_{:02},{:.4},{:.4}", k + 1, p.x, p.y).expect("string");
-        }
-        for (suffix, text) in [
-            (".csv", outline),
-            (".labels.csv", labels),
-            (".landmarks.csv", landmarks),
-        ] {
-            let path = folder.join(format!("{name}{suffix}"));
-            std::fs::write(&path, text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        }
+        let landmarks: Vec<(String, Point2<f64>)> = blend
+            .iter()
+            .enumerate()
+            .map(|(k, segment)| (format!("node_{:02}", k + 1), segment[0]))
+            .collect();
+        write_shape(&folder, &name, &vertices, start, &part_of, &landmarks);
     }
 }
 

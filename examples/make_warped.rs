@@ -20,7 +20,6 @@
 
 use contourmaps::io::find_crossing;
 use nalgebra::{Point2, Vector2};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Vertices of each warped outline.
@@ -34,6 +33,9 @@ const BUMPS: usize = 4;
 /// Bump widths, as fractions of the outline's diagonal.
 const WIDTHS: (f64, f64) = (0.15, 0.4);
 
+#[path = "common/truth.rs"]
+mod truth;
+use truth::write_shape;
 #[path = "common/splitmix.rs"]
 mod splitmix;
 use splitmix::Rng;
@@ -172,29 +174,11 @@ fn write_class(
         written += 1;
         let start = (rng.unit() * VERTICES as f64) as usize % VERTICES;
         let name = format!("{class}_{written:02}");
-        let mut outline = String::from("x,y\n");
-        for k in 0..VERTICES {
-            let p = warped[(start + k) % VERTICES];
-            writeln!(outline, "{:.4},{:.4}", p.x, p.y).expect("string");
-        }
-        let mut labels = String::from("x,y,label\n");
-        for (k, p) in warped.iter().enumerate() {
-            let part = k * PARTS / VERTICES;
-            writeln!(labels, "{:.4},{:.4},part_{}", p.x, p.y, part + 1).expect("string");
-        }
-        let mut landmarks = String::from("name,x,y\n");
-        for l in 0..LANDMARKS {
-            let p = warped[l * VERTICES / LANDMARKS];
-            writeln!(landmarks, "l{},{:.4},{:.4}", l + 1, p.x, p.y).expect("string");
-        }
-        for (suffix, text) in [
-            (".csv", outline),
-            (".labels.csv", labels),
-            (".landmarks.csv", landmarks),
-        ] {
-            let path = folder.join(format!("{name}{suffix}"));
-            std::fs::write(&path, text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        }
+        let parts: Vec<usize> = (0..VERTICES).map(|k| k * PARTS / VERTICES).collect();
+        let landmarks: Vec<(String, Point2<f64>)> = (0..LANDMARKS)
+            .map(|l| (format!("l{}", l + 1), warped[l * VERTICES / LANDMARKS]))
+            .collect();
+        write_shape(&folder, &name, &warped, start, &parts, &landmarks);
     }
 }
 
