@@ -29,7 +29,7 @@ use std::path::PathBuf;
 /// A configuration: its name and its options at `points` points.
 fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
     let base = RunOptions::default().with_points(points);
-    let paper = base.clone().with_step_penalty(0.0);
+    let paper = base.clone().with_step_penalty(0.0).with_method(Method::Lp);
     let floor = ImproveOptions::default().with_noise_floor(Some(0.25));
     vec![
         ("paper", paper.clone()),

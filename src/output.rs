@@ -24,11 +24,13 @@ impl Staging {
     ///
     /// # Errors
     /// [`Error::Io`] when the folder cannot be created, and [`Error::InvalidOption`] when
-    /// `target` exists but is neither empty nor an earlier output (no `summary.json`), so a
-    /// mistyped `--out` never replaces someone's files.
+    /// `target` exists but is neither empty nor an earlier output (no `summary.json`, or
+    /// `compare.csv` for a comparison), so a mistyped `--out` never replaces someone's files.
     pub fn new(target: &Path) -> Result<Staging> {
         if target.exists() {
-            let is_output = target.join("summary.json").is_file();
+            let is_output = ["summary.json", "compare.csv"]
+                .iter()
+                .any(|name| target.join(name).is_file());
             let is_empty = fs::read_dir(target)
                 .map_err(|e| Error::io(target, e))?
                 .next()

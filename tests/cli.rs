@@ -168,7 +168,6 @@ fn run_writes_every_file_of_the_contract() {
     let reasons = [
         "converged",
         "consistency below threshold",
-        "every triangle within noise",
         "consistency stalled",
         "iteration cap",
     ];
@@ -349,7 +348,14 @@ fn compare_lists_every_method() {
     let methods: Vec<&str> = rows[1..].iter().map(|r| r[0]).collect();
     assert_eq!(
         methods,
-        ["direct", "charpiat", "cycle-sum", "lp", "lp-consensus"]
+        [
+            "direct",
+            "charpiat",
+            "cycle-sum",
+            "lp",
+            "lp-consensus",
+            "lp-tolerant"
+        ]
     );
     // `direct` reports the DTW maps themselves: the run's initial numbers.
     run(&input, &tmp.path().join("run"), &["--no-render"]);
@@ -360,12 +366,29 @@ fn compare_lists_every_method() {
         direct_mean,
         summary["label_error"]["initial"]["mean"].as_f64().unwrap()
     );
-    let lp_mean: f64 = rows[4][1].parse().unwrap();
+    // `lp-tolerant` is the default method: the run's final numbers.
+    let default_mean: f64 = rows[6][1].parse().unwrap();
     assert_eq!(
-        lp_mean,
+        default_mean,
         summary["label_error"]["final"]["mean"].as_f64().unwrap()
     );
     assert!(out.join("compare.png").is_file() && out.join("compare.svg").is_file());
+    // A second comparison replaces the first in the same folder.
+    contourmaps(&[
+        "compare",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--points",
+        "48",
+    ]);
+    assert_eq!(
+        fs::read_to_string(out.join("compare.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        7
+    );
 }
 
 #[test]

@@ -79,7 +79,9 @@ fn algorithm_1_repairs_every_isolated_bad_map_and_converges() {
     let n = 8;
     let bad = [(0, 5, 7), (1, 2, 20), (3, 7, 2), (4, 6, 11)];
     let (maps, metrics) = collection(n, &bad);
-    let result = improve(&maps, &metrics, &ImproveOptions::default(), &mut Silent).unwrap();
+    // The paper's Algorithm 1: no noise tolerance, so the map 2 points off is rerouted too.
+    let paper = ImproveOptions::default().with_noise_tolerance(0.0);
+    let result = improve(&maps, &metrics, &paper, &mut Silent).unwrap();
     assert_eq!(result.stop, StopReason::Converged);
     for (i, j) in result.maps.pairs() {
         assert!(result.maps.get(i, j).unwrap().is_identity(), "map {i}→{j}");
@@ -217,9 +219,10 @@ fn algorithm_one_stops_when_consistency_stalls() {
 }
 
 #[test]
-fn rounds_stop_once_every_triangle_is_within_noise() {
+fn a_collection_consistent_to_within_noise_is_left_as_it_is() {
     // Seven shapes, one map one point off: its 5 triangles cost one point's spacing (1/N), the
-    // other 30 nothing, all within the default 3 points. The collection is left as it is.
+    // other 30 nothing, so the LP blames it for 1/N, within the default 3 points' noise: no
+    // map changes, and Algorithm 1 stops after one LP.
     let n = 7;
     let (maps, metrics) = collection(n, &[(0, 1, 1)]);
     assert_eq!(
@@ -228,22 +231,42 @@ fn rounds_stop_once_every_triangle_is_within_noise() {
     );
     let defaults = ImproveOptions::default();
     let kept = improve(&maps, &metrics, &defaults, &mut Silent).unwrap();
-    assert_eq!(kept.stop, StopReason::WithinNoise);
+    assert_eq!(kept.stop, StopReason::Converged);
     assert_eq!(kept.iterations.len(), 1);
     assert_eq!(kept.maps.get(0, 1), maps.get(0, 1));
-    // Without the check, Algorithm 1 reroutes the shifted map through a third shape.
+    // Without the tolerance, Algorithm 1 reroutes the shifted map through a third shape.
     let strict = ImproveOptions::default().with_noise_tolerance(0.0);
     let repaired = improve(&maps, &metrics, &strict, &mut Silent).unwrap();
     assert_eq!(repaired.stop, StopReason::Converged);
+    assert_eq!(repaired.iterations.len(), 2);
     assert_eq!(repaired.maps.get(0, 1), Some(&ContourMap::identity(N)));
     // A map four points off stands out of the noise, however many right maps dilute the
     // mean C_γ (5 of the 35 triangles: a mean of 4/7 of a point): it is repaired.
     let (maps, metrics) = collection(n, &[(0, 1, 4)]);
     let result = improve(&maps, &metrics, &defaults, &mut Silent).unwrap();
-    assert_eq!(result.stop, StopReason::Converged);
     assert_eq!(result.maps.get(0, 1), Some(&ContourMap::identity(N)));
     // Shapes of different point counts: the mean of their spacings.
     let mixed = MapCollection::new(vec![32, 64, 128]);
     let expected = (1.0 / 32.0 + 1.0 / 64.0 + 1.0 / 128.0) / 3.0;
     assert!((contourmaps::consistency::point_spacing(&mixed) - expected).abs() < 1e-15);
+}
+
+#[test]
+fn a_map_blamed_within_noise_keeps_its_place() {
+    // One map one point off and one ten points off: the LP blames them for their errors
+    // (Theorem 1), the second is rerouted to the identity, the first is within the default
+    // 3 points' noise and stays as it was.
+    let n = 7;
+    let (maps, metrics) = collection(n, &[(0, 1, 1), (2, 3, 10)]);
+    let result = improve(&maps, &metrics, &ImproveOptions::default(), &mut Silent).unwrap();
+    assert_eq!(result.maps.get(0, 1), maps.get(0, 1));
+    assert_eq!(result.maps.get(1, 0), maps.get(1, 0));
+    assert_eq!(result.maps.get(2, 3), Some(&ContourMap::identity(N)));
+    assert_eq!(result.expanded_paths()[1], vec![0, 1]);
+    // With no noise tolerance both are rerouted.
+    let strict = ImproveOptions::default().with_noise_tolerance(0.0);
+    let result = improve(&maps, &metrics, &strict, &mut Silent).unwrap();
+    for (i, j) in result.maps.pairs() {
+        assert!(result.maps.get(i, j).unwrap().is_identity(), "map {i}→{j}");
+    }
 }

@@ -31,14 +31,16 @@ pub struct ImproveOptions {
     ///
     /// Default value: 1e-3 (a quarter of one point's spacing at 256 points).
     pub consistency_threshold: f64,
-    /// Stop once every triangle's C_γ is within this many points' spacing (1/N of the
-    /// perimeter each, [`point_spacing`]): the maps then agree to within their sampling, and
-    /// a round would only trade right maps for compositions of right maps, whose small errors
-    /// add up. A wrong map stands out by far more (a landmark error of 0.05 is 13 points at
-    /// 256), and unlike a bound on the mean C_γ, one wrong map among many right ones keeps the
-    /// rounds going. 0 turns the check off. Chosen on the tuning collections of
-    /// docs/quality.md (2 and 3 tried): at 64–512 points it never made a mean worse and it
-    /// left fewer collections worse than their input maps.
+    /// The maps' sampling noise, in points' spacing (1/N of the perimeter each,
+    /// [`point_spacing`]): a map whose LP cost (the error Problem 2 blames it for, Theorem 1)
+    /// is within it keeps its place rather than take a shortest path. Rerouting such a map only
+    /// trades a right map for a composition of right maps, whose small errors add up. A wrong
+    /// map is blamed for far more (a landmark error of 0.05 is 13 points at 256). An edge's LP
+    /// cost is at most the largest C_γ of its triangles, so a collection whose triangles are
+    /// all within the noise is left as it is (`converged` after one LP), however a bound on
+    /// the mean C_γ would judge it. 0 is the paper's Algorithm 1, which [`Method::Lp`] and
+    /// [`Method::LpConsensus`] run; [`improve`] and [`Method::LpTolerant`] use this value.
+    /// Chosen on the tuning collections of docs/quality.md (1, 3, 5 and 8 tried).
     ///
     /// Default value: 3.
     pub noise_tolerance: f64,
@@ -164,8 +166,6 @@ pub enum StopReason {
     Converged,
     /// The consistency fell below [`ImproveOptions::consistency_threshold`].
     Consistent,
-    /// Every triangle's C_γ is within [`ImproveOptions::noise_tolerance`] points' spacing.
-    WithinNoise,
     /// [`ImproveOptions::max_iterations`] rounds ran.
     IterationCap,
     /// The last round lowered the consistency by less than
@@ -181,7 +181,6 @@ impl StopReason {
         match self {
             StopReason::Converged => "converged",
             StopReason::Consistent => "consistency below threshold",
-            StopReason::WithinNoise => "every triangle within noise",
             StopReason::IterationCap => "iteration cap",
             StopReason::Stalled => "consistency stalled",
             StopReason::SinglePass => "single pass",
@@ -418,8 +417,9 @@ pub fn improve(
             maps_changed: 0,
         };
         observer.stage(k, "shortest paths");
+        let keep = (noise > 0.0).then_some(noise);
         let (trees, mut paths, mut next, mut changed) =
-            reroute(&current, &row.lp.costs, options.path_tolerance)?;
+            reroute(&current, &row.lp.costs, options.path_tolerance, keep)?;
         if options.consensus {
             for (i, j) in consensus::rejected_reroutes(&current, &next, metrics) {
                 next.insert(i, j, current.get(i, j).expect("pair has a map").clone())?;
@@ -434,8 +434,6 @@ pub fn improve(
             Some(StopReason::Converged)
         } else if consistency < options.consistency_threshold {
             Some(StopReason::Consistent)
-        } else if noise > 0.0 && row.triangles.iter().all(|t| t.cost <= noise) {
-            Some(StopReason::WithinNoise)
         } else if stalled {
             Some(StopReason::Stalled)
         } else if k == options.max_iterations {
@@ -543,18 +541,32 @@ fn path_trees(maps: &MapCollection, costs: &[f64], tolerance: f64) -> PathTrees 
 
 /// One rerouting step: shortest paths under the symmetric edge `costs` ([`path_trees`])
 /// through the pairs that have maps, and every map replaced by the composition along its
-/// path. Returns the path trees, the paths (`[i * n + j]`, empty for pairs without a map), the
-/// new collection and how many maps changed.
+/// path, except that a pair whose cost is at most `keep` keeps its own map. Returns the path
+/// trees (shortest paths all), the paths taken (`[i * n + j]`, empty for pairs without a map),
+/// the new collection and how many maps changed.
 fn reroute(
     current: &MapCollection,
     costs: &[f64],
     tolerance: f64,
+    keep: Option<f64>,
 ) -> Result<(PathTrees, Vec<Vec<usize>>, MapCollection, usize)> {
     let n = current.shape_count();
     let trees = path_trees(current, costs, tolerance);
+    // An edge of a sparse graph in no triangle counts as costly here as on the paths.
+    let kept: Vec<bool> = match keep {
+        Some(limit) => graph_costs(current, costs)
+            .into_iter()
+            .map(|c| c <= limit)
+            .collect(),
+        None => vec![false; n * n],
+    };
     let mut paths = vec![Vec::new(); n * n];
     for (i, j) in current.pairs() {
-        paths[i * n + j] = trees.path(i, j);
+        paths[i * n + j] = if kept[i * n + j] {
+            vec![i, j]
+        } else {
+            trees.path(i, j)
+        };
     }
     let next = compose_all(current, &paths)?;
     let changed = current
