@@ -3,8 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --example scale -- [--points 256] [--sizes 20,50,100] [--max-iter 10]
-//!     [--neighbors 20] [--dense-up-to 100] [--method lp-tolerant|lp|lp-consensus]
-//!     [--export-lp DIR]
+//!     [--neighbors 20] [--dense-up-to 100] [--noise-tolerance 3] [--export-lp DIR]
 //! cargo run --release --features highs --example scale -- --lp-solver highs --sizes 100
 //! ```
 //!
@@ -19,7 +18,7 @@
 //! `highs --model_file DIR/n100-round-0.mps --solver ipm`.
 
 use contourmaps::consistency::lp::{solve_problem2, write_mps, LpOptions, LpSolver};
-use contourmaps::consistency::{ImproveOptions, Iteration, Method};
+use contourmaps::consistency::{ImproveOptions, Iteration};
 use contourmaps::io::outline_collection;
 use contourmaps::pipeline::{run, NoProgress, RunOptions};
 use std::fs::File;
@@ -62,13 +61,8 @@ fn main() {
         Some("highs") => LpSolver::Highs,
         Some(other) => panic!("--lp-solver {other}: not in this build"),
     };
-    let method = match flag("--method").as_deref() {
-        None => Method::default(),
-        Some(name) => *Method::ALL
-            .iter()
-            .find(|m| m.name() == name && m.solves_lp())
-            .unwrap_or_else(|| panic!("--method {name}: expected lp-tolerant, lp or lp-consensus")),
-    };
+    let noise: f64 =
+        flag("--noise-tolerance").map_or(3.0, |v| v.parse().expect("--noise-tolerance P"));
     let neighbors: usize = flag("--neighbors").map_or(20, |v| v.parse().expect("--neighbors K"));
     let dense_up_to: usize =
         flag("--dense-up-to").map_or(100, |v| v.parse().expect("--dense-up-to N"));
@@ -90,10 +84,10 @@ fn main() {
         let options = RunOptions::default()
             .with_points(points)
             .with_neighbors(sparse)
-            .with_method(method)
             .with_improve(
                 ImproveOptions::default()
                     .with_max_iterations(max_iter)
+                    .with_noise_tolerance(noise)
                     .with_lp(LpOptions::default().with_solver(solver)),
             );
         let result = run(&collection, &options, &NoProgress).expect("pipeline runs");

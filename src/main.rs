@@ -109,8 +109,9 @@ struct OptimizeArgs {
     /// Stop when the mean 3-cycle cost falls below this.
     #[arg(long, default_value_t = 1e-3)]
     threshold: f64,
-    /// lp-tolerant keeps a map whose LP cost is within this many points' spacing (1/--points
-    /// of the perimeter each), the maps' sampling noise, rather than reroute it.
+    /// Keep a map whose LP cost is within this many points' spacing (1/--points of the
+    /// perimeter each), the maps' sampling noise, rather than reroute it (0: the paper's
+    /// Algorithm 1, which reroutes every map along its shortest path).
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
@@ -154,8 +155,8 @@ struct RunArgs {
     /// Output folder (replaced if it holds an earlier output).
     #[arg(long, default_value = "results")]
     out: PathBuf,
-    /// How maps are improved: Algorithm 1 (the paper's, or a variant), or a baseline.
-    #[arg(long, value_enum, default_value_t = MethodArg::LpTolerant)]
+    /// How maps are improved: the paper's Algorithm 1 (with --noise-tolerance), or a baseline.
+    #[arg(long, value_enum, default_value_t = MethodArg::Lp)]
     method: MethodArg,
     #[command(flatten)]
     optimize: OptimizeArgs,
@@ -193,7 +194,7 @@ struct ImproveArgs {
     #[arg(long, default_value = "results")]
     out: PathBuf,
     /// How maps are improved (charpiat needs DTW costs, which maps from elsewhere lack).
-    #[arg(long, value_enum, default_value_t = MethodArg::LpTolerant)]
+    #[arg(long, value_enum, default_value_t = MethodArg::Lp)]
     method: MethodArg,
     #[command(flatten)]
     optimize: OptimizeArgs,
@@ -259,8 +260,6 @@ enum MethodArg {
     /// Algorithm 1, keeping a rerouted map only when it agrees better than the old one with
     /// the two-step routes through every other shape.
     LpConsensus,
-    /// Algorithm 1, keeping every map the LP blames for no more than --noise-tolerance points.
-    LpTolerant,
 }
 
 impl MethodArg {
@@ -271,7 +270,6 @@ impl MethodArg {
             MethodArg::CycleSum => Method::CycleSum,
             MethodArg::Lp => Method::Lp,
             MethodArg::LpConsensus => Method::LpConsensus,
-            MethodArg::LpTolerant => Method::LpTolerant,
         }
     }
 }

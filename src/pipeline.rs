@@ -37,7 +37,7 @@ pub struct RunOptions {
     pub improve: ImproveOptions,
     /// How the maps are improved.
     ///
-    /// Default value: [`Method::LpTolerant`] (the paper's Algorithm 1, tolerant of noise).
+    /// Default value: [`Method::Lp`] (the paper).
     pub method: Method,
     /// Also match each target's mirror image, keeping the cheaper orientation.
     ///

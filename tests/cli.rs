@@ -348,14 +348,7 @@ fn compare_lists_every_method() {
     let methods: Vec<&str> = rows[1..].iter().map(|r| r[0]).collect();
     assert_eq!(
         methods,
-        [
-            "direct",
-            "charpiat",
-            "cycle-sum",
-            "lp",
-            "lp-consensus",
-            "lp-tolerant"
-        ]
+        ["direct", "charpiat", "cycle-sum", "lp", "lp-consensus"]
     );
     // `direct` reports the DTW maps themselves: the run's initial numbers.
     run(&input, &tmp.path().join("run"), &["--no-render"]);
@@ -366,8 +359,8 @@ fn compare_lists_every_method() {
         direct_mean,
         summary["label_error"]["initial"]["mean"].as_f64().unwrap()
     );
-    // `lp-tolerant` is the default method: the run's final numbers.
-    let default_mean: f64 = rows[6][1].parse().unwrap();
+    // `lp` is the default method: the run's final numbers.
+    let default_mean: f64 = rows[4][1].parse().unwrap();
     assert_eq!(
         default_mean,
         summary["label_error"]["final"]["mean"].as_f64().unwrap()
@@ -387,7 +380,7 @@ fn compare_lists_every_method() {
             .unwrap()
             .lines()
             .count(),
-        7
+        6
     );
 }
 

@@ -21,28 +21,24 @@ pub enum Method {
     /// Shortest paths whose edges weigh the sum of C_γ over the triangles through them: the
     /// paper's Fig. 4 straw man, which spreads blame over good and bad edges alike.
     CycleSum,
-    /// Algorithm 1 with the LP of Problem 2, as the paper has it: every map takes its shortest
-    /// path ([`ImproveOptions::noise_tolerance`] ignored).
+    /// Algorithm 1 with the LP of Problem 2 (the paper's with
+    /// [`ImproveOptions::noise_tolerance`] 0; the default).
+    #[default]
     Lp,
     /// Algorithm 1 with a check on every reroute: a composed map replaces the old one only when
     /// it agrees better with the two-step routes through the other shapes
     /// ([`super::consensus`]).
     LpConsensus,
-    /// Algorithm 1 tolerant of the maps' sampling noise: a map that the LP blames for no more
-    /// than [`ImproveOptions::noise_tolerance`] points keeps its place (the default).
-    #[default]
-    LpTolerant,
 }
 
 impl Method {
     /// Every method, in the order `compare` lists them.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 5] = [
         Method::Direct,
         Method::Charpiat,
         Method::CycleSum,
         Method::Lp,
         Method::LpConsensus,
-        Method::LpTolerant,
     ];
 
     /// The method's name as the CLI spells it.
@@ -53,14 +49,13 @@ impl Method {
             Method::CycleSum => "cycle-sum",
             Method::Lp => "lp",
             Method::LpConsensus => "lp-consensus",
-            Method::LpTolerant => "lp-tolerant",
         }
     }
 
-    /// True for the methods that solve Problem 2 every round (Algorithm 1 and its variants);
+    /// True for the methods that solve Problem 2 every round (Algorithm 1 and its variant);
     /// the baselines reroute once under other costs.
     pub fn solves_lp(self) -> bool {
-        matches!(self, Method::Lp | Method::LpConsensus | Method::LpTolerant)
+        matches!(self, Method::Lp | Method::LpConsensus)
     }
 }
 
@@ -83,18 +78,11 @@ pub fn improve_with(
     check_inputs(maps, metrics)?;
     let n = maps.shape_count();
     let weights = match method {
-        Method::Lp => {
-            let options = options.clone().with_noise_tolerance(0.0);
-            return improve(maps, metrics, &options, observer);
-        }
+        Method::Lp => return improve(maps, metrics, options, observer),
         Method::LpConsensus => {
-            let options = options
-                .clone()
-                .with_noise_tolerance(0.0)
-                .with_consensus(true);
+            let options = options.clone().with_consensus(true);
             return improve(maps, metrics, &options, observer);
         }
-        Method::LpTolerant => return improve(maps, metrics, options, observer),
         Method::Direct => None,
         Method::Charpiat => {
             let costs = alignment_costs.ok_or(Error::InvalidOption {

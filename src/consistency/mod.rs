@@ -38,9 +38,9 @@ pub struct ImproveOptions {
     /// map is blamed for far more (a landmark error of 0.05 is 13 points at 256). An edge's LP
     /// cost is at most the largest C_γ of its triangles, so a collection whose triangles are
     /// all within the noise is left as it is (`converged` after one LP), however a bound on
-    /// the mean C_γ would judge it. 0 is the paper's Algorithm 1, which [`Method::Lp`] and
-    /// [`Method::LpConsensus`] run; [`improve`] and [`Method::LpTolerant`] use this value.
-    /// Chosen on the tuning collections of docs/quality.md (1, 3, 5 and 8 tried).
+    /// the mean C_γ would judge it. 0 is the paper's Algorithm 1, which reroutes every map
+    /// along its shortest path. Chosen on the tuning collections of docs/quality.md (1, 3, 5
+    /// and 8 tried).
     ///
     /// Default value: 3.
     pub noise_tolerance: f64,
