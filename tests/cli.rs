@@ -322,14 +322,17 @@ fn stages_as_commands_reproduce_run() {
 fn compare_lists_every_method() {
     let (tmp, input) = stars();
     let out = tmp.path().join("cmp");
-    contourmaps(&[
-        "compare",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--points",
-        "48",
-    ]);
+    let compare = || {
+        contourmaps(&[
+            "compare",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--points",
+            "48",
+        ])
+    };
+    compare();
     let table = fs::read_to_string(out.join("compare.csv")).unwrap();
     let rows: Vec<Vec<&str>> = table.lines().map(|l| l.split(',').collect()).collect();
     assert_eq!(
@@ -367,14 +370,7 @@ fn compare_lists_every_method() {
     );
     assert!(out.join("compare.png").is_file() && out.join("compare.svg").is_file());
     // A second comparison replaces the first in the same folder.
-    contourmaps(&[
-        "compare",
-        input.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--points",
-        "48",
-    ]);
+    compare();
     assert_eq!(
         fs::read_to_string(out.join("compare.csv"))
             .unwrap()
