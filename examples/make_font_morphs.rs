@@ -12,8 +12,9 @@
 //! sequence of line and curve segments, up to where the contour starts, and the same turn at
 //! every node) are its masters; letters with fewer than three are skipped. Each shape is a
 //! random point on the morph between two random masters (their control points blended at a
-//! uniform t, in font units, as a variable font does), sampled at 8 equal parameter steps
-//! per segment, turned by any angle, scaled by 0.5–2 and re-started at a random vertex. Its
+//! uniform t, in font units, as a variable font does), its curves sampled at 8 equal
+//! parameter steps and its lines kept whole, turned by any angle, scaled by 0.25–1 (a factor
+//! of 4 between the smallest and the largest) and re-started at a random vertex. Its
 //! landmarks are the contour's nodes (the ends of its segments), and its labels split the
 //! contour into four runs of consecutive segments. Writes `OUT/L/L_NN.csv`, `L_NN.labels.csv`
 //! and `L_NN.landmarks.csv`, as `make_warped` does; the output is deterministic.
