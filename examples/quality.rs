@@ -30,17 +30,16 @@ use std::path::PathBuf;
 fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
     let base = RunOptions::default().with_points(points);
     // The paper's DTW and Algorithm 1: no step penalty, every map rerouted.
-    let exact = ImproveOptions::default().with_noise_tolerance(0.0);
     let paper = base
         .clone()
         .with_step_penalty(0.0)
-        .with_improve(exact.clone());
+        .with_improve(ImproveOptions::default().with_noise_tolerance(0.0));
     let floor = ImproveOptions::default().with_noise_floor(Some(0.25));
     vec![
         ("paper", paper.clone()),
         (
             "paper + noise floor",
-            paper.with_improve(exact.with_noise_floor(Some(0.25))),
+            paper.with_improve(floor.clone().with_noise_tolerance(0.0)),
         ),
         ("step penalty 2", base.clone().with_step_penalty(2.0)),
         (

@@ -399,6 +399,7 @@ pub fn improve(
     check_inputs(maps, metrics)?;
     let n = maps.shape_count();
     let noise = options.noise_tolerance * point_spacing(maps);
+    let keep = (noise > 0.0).then_some(noise);
     let mut current = maps.clone();
     let mut iterations = Vec::new();
     loop {
@@ -417,7 +418,6 @@ pub fn improve(
             maps_changed: 0,
         };
         observer.stage(k, "shortest paths");
-        let keep = (noise > 0.0).then_some(noise);
         let (trees, mut paths, mut next, mut changed) =
             reroute(&current, &row.lp.costs, options.path_tolerance, keep)?;
         if options.consensus {
