@@ -28,7 +28,9 @@ use std::path::PathBuf;
 
 /// A configuration: its name and its options at `points` points.
 fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
-    let base = RunOptions::default().with_points(points);
+    let base = RunOptions::default()
+        .with_points(points)
+        .with_features(Features::Curvature);
     // The paper's DTW and Algorithm 1: no step penalty, every map rerouted.
     let paper = base
         .clone()
@@ -60,7 +62,13 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         ),
         (
             "turning + step penalty 2",
-            base.with_step_penalty(2.0).with_features(Features::Turning),
+            base.clone()
+                .with_step_penalty(2.0)
+                .with_features(Features::Turning),
+        ),
+        (
+            "auto + step penalty 2",
+            base.with_step_penalty(2.0).with_features(Features::Auto),
         ),
     ]
 }
@@ -295,7 +303,7 @@ fn main() {
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,wrong_part_initial,wrong_part_final,right_mean_initial,\
          right_mean_final,label_error_initial,label_error_final,consistency_initial,\
-         consistency_final,seconds\n",
+         consistency_final,seconds,front_end\n",
     );
     let mut analysis_csv = String::from(
         "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
@@ -370,7 +378,7 @@ fn main() {
             }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
@@ -384,7 +392,8 @@ fn main() {
                 mean(&row.labels_final),
                 row.consistency.0,
                 row.consistency.1,
-                row.seconds
+                row.seconds,
+                result.front_end.features.name()
             );
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);

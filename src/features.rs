@@ -27,8 +27,7 @@ pub const TURNING_WEIGHT: f64 = 40.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum Features {
-    /// Curvature smoothed at one scale (the paper; the default).
-    #[default]
+    /// Curvature smoothed at one scale (the paper).
     Curvature,
     /// Curvature at [`SCALES`] scales σ and σ·[`SCALE_STEP`] (σ the smoothing), compared by
     /// the L1 distance. Unweighted: smoothing already shrinks the coarse channel, so the fine
@@ -42,15 +41,27 @@ pub enum Features {
     /// [`Features::MultiScale`] on planforms (label error), worse than curvature on bent
     /// organic outlines, whose bends shift the turning of everything after them.
     Turning,
+    /// Each of [`Features::CANDIDATES`] in turn, keeping the one whose DTW maps a smooth warp
+    /// of the plane explains best, by a margin ([`crate::front_end`]); the default. No front
+    /// end is best on every kind of outline (docs/quality.md): the turning function and the
+    /// second scale keep planforms' wings apart, curvature alone follows bent limbs.
+    #[default]
+    Auto,
 }
 
 impl Features {
+    /// The front ends [`Features::Auto`] chooses among, the paper's first (it is kept unless
+    /// another is clearly better).
+    pub const CANDIDATES: [Features; 3] =
+        [Features::Curvature, Features::MultiScale, Features::Turning];
+
     /// The name as the CLI spells it.
     pub fn name(self) -> &'static str {
         match self {
             Features::Curvature => "curvature",
             Features::MultiScale => "multiscale",
             Features::Turning => "turning",
+            Features::Auto => "auto",
         }
     }
 }
@@ -125,10 +136,11 @@ pub enum Signal {
 
 impl Signal {
     /// The signal of `shape` with curvature smoothing `smoothing` (a fraction of the
-    /// perimeter, as in [`curvature()`]).
+    /// perimeter, as in [`curvature()`]). [`Features::Auto`] gives curvature's until matching
+    /// has chosen ([`crate::pipeline::match_pairs`]).
     pub fn of(shape: &Shape, features: Features, smoothing: f64) -> Signal {
         match features {
-            Features::Curvature => Signal::Curvature(curvature(shape, smoothing)),
+            Features::Curvature | Features::Auto => Signal::Curvature(curvature(shape, smoothing)),
             Features::MultiScale => {
                 let channels: Vec<Vec<f64>> = (0..SCALES)
                     .map(|k| curvature(shape, smoothing * SCALE_STEP.powi(k as i32)))

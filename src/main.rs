@@ -64,9 +64,9 @@ struct InputArgs {
     /// that mix mirrored specimens); maps may then reverse orientation.
     #[arg(long)]
     reflections: bool,
-    /// The signal DTW aligns: the paper's curvature, curvature at two scales, or curvature
-    /// with the turning function.
-    #[arg(long, value_enum, default_value_t = FeaturesArg::Curvature)]
+    /// The signal DTW aligns: the paper's curvature, curvature at two scales, curvature with
+    /// the turning function, or whichever of them a smooth warp of the plane explains best.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Auto)]
     features: FeaturesArg,
     /// DTW step penalty: added to every cell of a warping path (in units of curvature ×
     /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
@@ -89,6 +89,9 @@ enum FeaturesArg {
     /// Curvature and the turning function (total turning up to each point less a circle's),
     /// compared by the L1 distance (the best on planforms; worse on bent organic outlines).
     Turning,
+    /// Each of the three, keeping curvature unless another's DTW maps are clearly better
+    /// explained by a smooth warp of the plane (a cubic polynomial in x and y).
+    Auto,
 }
 
 impl FeaturesArg {
@@ -97,6 +100,7 @@ impl FeaturesArg {
             FeaturesArg::Curvature => Features::Curvature,
             FeaturesArg::Multiscale => Features::MultiScale,
             FeaturesArg::Turning => Features::Turning,
+            FeaturesArg::Auto => Features::Auto,
         }
     }
 }
@@ -434,8 +438,9 @@ fn finish_run(
     staging.commit()?;
     let rows = &result.improvement.iterations;
     eprintln!(
-        "{} shapes, {} ({}, {} rounds), consistency {:.4} → {:.4}; wrote {}",
+        "{} shapes, features {}, {} ({}, {} rounds), consistency {:.4} → {:.4}; wrote {}",
         result.shapes.len(),
+        front_end_text(&result.front_end),
         result.options.method.name(),
         result.improvement.stop.as_str(),
         rows.len() - 1,
@@ -444,6 +449,21 @@ fn finish_run(
         out.display()
     );
     Ok(())
+}
+
+/// "multiscale (auto: warp residual curvature 0.021, multiscale 0.013, turning 0.015)", or the
+/// given front end's name.
+fn front_end_text(front_end: &contourmaps::front_end::FrontEnd) -> String {
+    let name = front_end.features.name();
+    if front_end.candidates.is_empty() {
+        return name.to_string();
+    }
+    let scores: Vec<String> = front_end
+        .candidates
+        .iter()
+        .map(|c| format!("{} {:.3}", c.features.name(), c.residual))
+        .collect();
+    format!("{name} (auto: warp residual {})", scores.join(", "))
 }
 
 fn run(args: &RunArgs) -> Result<()> {
@@ -470,12 +490,13 @@ fn maps(args: &MapsArgs) -> Result<()> {
     let staging = stage(&args.out)?;
     let (collection, _) = args.input.load()?;
     let (shapes, _) = pipeline::prepare(&collection, &options);
-    let pairwise = pipeline::match_pairs(&shapes, &options, &Bars::new());
+    let (pairwise, front_end) = pipeline::match_pairs_choosing(&shapes, &options, &Bars::new());
     write_matching(&shapes, &pairwise, &staging)?;
     staging.commit()?;
     eprintln!(
-        "{} shapes matched; wrote {}",
+        "{} shapes matched, features {}; wrote {}",
         shapes.len(),
+        front_end_text(&front_end),
         args.out.display()
     );
     Ok(())

@@ -175,6 +175,9 @@ struct Summary<'a> {
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
     options: serde_json::Value,
+    /// The front end the DTW maps came from, and under `--features auto` every candidate's
+    /// mean warp residual.
+    front_end: serde_json::Value,
     skipped: &'a [SkippedShape],
     timings: Timings,
 }
@@ -434,6 +437,13 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "stall_tolerance": result.options.improve.stall_tolerance,
             "noise_floor": result.options.improve.noise_floor,
             "lp_generation": result.options.improve.lp.generation,
+        }),
+        front_end: serde_json::json!({
+            "features": result.front_end.features.name(),
+            "candidates": result.front_end.candidates.iter().map(|c| serde_json::json!({
+                "features": c.features.name(),
+                "warp_residual": c.residual,
+            })).collect::<Vec<_>>(),
         }),
         skipped,
         timings: Timings {

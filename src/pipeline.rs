@@ -5,7 +5,9 @@ use crate::consistency::{improve_with, ImproveOptions, Improvement, Method, Obse
 use crate::curvature::DEFAULT_SMOOTHING;
 use crate::eval::{evaluate, Accuracy, Truth};
 use crate::features::{Features, Signal, TurningSample};
+use crate::front_end::{choose, Candidate, FrontEnd};
 use crate::io::Collection;
+use crate::planar_fit::mean_warp_residual;
 use crate::{resample, Error, MapCollection, Metric, PairwiseMaps, Result, Shape};
 use std::time::Instant;
 
@@ -45,7 +47,8 @@ pub struct RunOptions {
     pub reflections: bool,
     /// The signal DTW aligns.
     ///
-    /// Default value: [`Features::Curvature`] (the paper).
+    /// Default value: [`Features::Auto`] (the paper's curvature unless another front end's
+    /// maps are clearly better explained by a smooth warp of the plane).
     pub features: Features,
     /// DTW step penalty λ, in the signal's units (curvature · perimeter / 2π): every cell of
     /// a warping path costs λ more, λ/2 per non-diagonal step (see [`crate::dtw`]). 0 is the
@@ -200,7 +203,9 @@ pub struct PreparedShape {
     pub name: String,
     /// The resampled outline.
     pub shape: Shape,
-    /// The feature signal DTW aligns (scale-invariant curvature, at one or several scales).
+    /// The feature signal DTW aligns (scale-invariant curvature, at one or several scales, or
+    /// with the turning function); under [`Features::Auto`], the chosen front end's once
+    /// [`adopt_front_end`] has run.
     pub signal: Signal,
     /// Ground truth on the resampled points.
     pub truth: Truth,
@@ -243,6 +248,10 @@ pub struct RunResult {
     pub timings: Timings,
     /// The options the run used.
     pub options: RunOptions,
+    /// The front end whose DTW maps the run started from (under [`Features::Auto`], the
+    /// one chosen and every candidate's score). For maps given from elsewhere
+    /// ([`improve_maps`] alone), [`RunOptions::features`] with no candidates.
+    pub front_end: FrontEnd,
 }
 
 impl RunResult {
@@ -316,10 +325,11 @@ pub fn run(
 ) -> Result<RunResult> {
     options.validate()?;
     let start = Instant::now();
-    let (shapes, label_names) = prepare(collection, options);
+    let (mut shapes, label_names) = prepare(collection, options);
     let prepare_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let initial = match_pairs(&shapes, options, progress);
+    let (initial, front_end) = match_pairs_choosing(&shapes, options, progress);
+    adopt_front_end(&mut shapes, &front_end, options.smoothing);
     let dtw_seconds = start.elapsed().as_secs_f64();
     let mut result = improve_maps(
         shapes,
@@ -331,6 +341,7 @@ pub fn run(
     )?;
     result.timings.prepare = prepare_seconds;
     result.timings.dtw = dtw_seconds;
+    result.front_end = front_end;
     Ok(result)
 }
 
@@ -352,34 +363,113 @@ pub fn pairs_to_match(shapes: &[PreparedShape], options: &RunOptions) -> Vec<(us
 }
 
 /// Cyclic DTW between the pairs of prepared shapes [`pairs_to_match`] picks, with
-/// [`RunOptions::reflections`] and [`RunOptions::step_penalty`].
+/// [`RunOptions::reflections`] and [`RunOptions::step_penalty`]: [`match_pairs_choosing`]
+/// without the record of the front end.
 pub fn match_pairs(
     shapes: &[PreparedShape],
     options: &RunOptions,
     progress: &dyn Progress,
 ) -> PairwiseMaps {
+    match_pairs_choosing(shapes, options, progress).0
+}
+
+/// [`match_pairs`], and the front end whose maps it returns.
+///
+/// With a given [`RunOptions::features`] the shapes' own signals are aligned. Under
+/// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
+/// (the signals computed from the shapes), each candidate's maps are scored by
+/// [`mean_warp_residual`], and [`crate::front_end::choose`] picks whose maps are returned;
+/// [`adopt_front_end`] then gives the shapes that front end's signals.
+///
+/// # Complexity
+/// That of the pairwise DTW, once per candidate, plus O(n² · N) for the scores.
+pub fn match_pairs_choosing(
+    shapes: &[PreparedShape],
+    options: &RunOptions,
+    progress: &dyn Progress,
+) -> (PairwiseMaps, FrontEnd) {
     let pairs = pairs_to_match(shapes, options);
-    progress.start("pairwise DTW", pairs.len() as u64);
+    let candidates: &[Features] = match options.features {
+        Features::Auto => &Features::CANDIDATES,
+        _ => &[],
+    };
+    progress.start(
+        "pairwise DTW",
+        (pairs.len() * candidates.len().max(1)) as u64,
+    );
     let on_pair = || progress.advance(1);
-    let (reflections, penalty) = (options.reflections, options.step_penalty);
-    let scalar: Option<Vec<Vec<f64>>> = shapes
-        .iter()
-        .map(|s| s.signal.as_curvature().map(<[f64]>::to_vec))
-        .collect();
-    let turning: Option<Vec<Vec<TurningSample>>> = shapes
-        .iter()
-        .map(|s| s.signal.as_turning().map(<[TurningSample]>::to_vec))
-        .collect();
-    let maps = match (scalar, turning) {
-        (Some(signals), _) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
-        (None, Some(signals)) => pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair),
-        (None, None) => {
-            let signals: Vec<_> = shapes.iter().map(|s| s.signal.to_multi_scale()).collect();
-            pairwise_dtw_on(&signals, &pairs, reflections, penalty, &on_pair)
-        }
+    let result = if candidates.is_empty() {
+        let signals: Vec<&Signal> = shapes.iter().map(|s| &s.signal).collect();
+        let maps = align_signals(&signals, &pairs, options, &on_pair);
+        let front_end = FrontEnd {
+            features: options.features,
+            candidates: Vec::new(),
+        };
+        (maps, front_end)
+    } else {
+        let points: Vec<&[nalgebra::Point2<f64>]> =
+            shapes.iter().map(|s| s.shape.points.as_slice()).collect();
+        let mut scored: Vec<(Candidate, PairwiseMaps)> = candidates
+            .iter()
+            .map(|&features| {
+                let signals: Vec<Signal> = shapes
+                    .iter()
+                    .map(|s| Signal::of(&s.shape, features, options.smoothing))
+                    .collect();
+                let signals: Vec<&Signal> = signals.iter().collect();
+                let maps = align_signals(&signals, &pairs, options, &on_pair);
+                let residual = mean_warp_residual(&points, &maps.maps);
+                (Candidate { features, residual }, maps)
+            })
+            .collect();
+        let scores: Vec<Candidate> = scored.iter().map(|(c, _)| *c).collect();
+        let chosen = choose(&scores);
+        let at = scores.iter().position(|c| c.features == chosen);
+        let maps = scored.swap_remove(at.expect("the choice is a candidate")).1;
+        let front_end = FrontEnd {
+            features: chosen,
+            candidates: scores,
+        };
+        (maps, front_end)
     };
     progress.finish();
-    maps
+    result
+}
+
+/// Gives each shape the signal of the front end matching used, when [`Features::Auto`] chose
+/// one other than the curvature [`prepare`] computed.
+pub fn adopt_front_end(shapes: &mut [PreparedShape], front_end: &FrontEnd, smoothing: f64) {
+    if !front_end.candidates.is_empty() && front_end.features != Features::Curvature {
+        for s in shapes {
+            s.signal = Signal::of(&s.shape, front_end.features, smoothing);
+        }
+    }
+}
+
+/// Pairwise DTW of one kind of signal (every shape's must be of the same kind).
+fn align_signals(
+    signals: &[&Signal],
+    pairs: &[(usize, usize)],
+    options: &RunOptions,
+    on_pair: &(dyn Fn() + Sync),
+) -> PairwiseMaps {
+    let (reflections, penalty) = (options.reflections, options.step_penalty);
+    let scalar: Option<Vec<Vec<f64>>> = signals
+        .iter()
+        .map(|s| s.as_curvature().map(<[f64]>::to_vec))
+        .collect();
+    let turning: Option<Vec<Vec<TurningSample>>> = signals
+        .iter()
+        .map(|s| s.as_turning().map(<[TurningSample]>::to_vec))
+        .collect();
+    match (scalar, turning) {
+        (Some(signals), _) => pairwise_dtw_on(&signals, pairs, reflections, penalty, on_pair),
+        (None, Some(signals)) => pairwise_dtw_on(&signals, pairs, reflections, penalty, on_pair),
+        (None, None) => {
+            let signals: Vec<_> = signals.iter().map(|s| s.to_multi_scale()).collect();
+            pairwise_dtw_on(&signals, pairs, reflections, penalty, on_pair)
+        }
+    }
 }
 
 /// Improves given maps between prepared shapes with [`RunOptions::method`] and evaluates every
@@ -451,6 +541,10 @@ pub fn improve_maps(
         accuracy,
         timings,
         options: options.clone(),
+        front_end: FrontEnd {
+            features: options.features,
+            candidates: Vec::new(),
+        },
     })
 }
 
@@ -520,13 +614,14 @@ pub fn compare(
     progress: &dyn Progress,
 ) -> Result<Vec<Comparison>> {
     options.validate()?;
-    let (shapes, label_names) = prepare(collection, options);
-    let initial = match_pairs(&shapes, options, progress);
+    let (mut shapes, label_names) = prepare(collection, options);
+    let (initial, front_end) = match_pairs_choosing(&shapes, options, progress);
+    adopt_front_end(&mut shapes, &front_end, options.smoothing);
     Method::ALL
         .iter()
         .map(|&method| {
             let start = Instant::now();
-            let result = improve_maps(
+            let mut result = improve_maps(
                 shapes.clone(),
                 label_names.clone(),
                 initial.maps.clone(),
@@ -534,6 +629,7 @@ pub fn compare(
                 &options.clone().with_method(method),
                 progress,
             )?;
+            result.front_end = front_end.clone();
             Ok(Comparison {
                 method,
                 result,

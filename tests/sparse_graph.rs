@@ -2,6 +2,7 @@
 //! most pairs, and every pair's map completed along shortest paths.
 
 use contourmaps::consistency::{improve, ImproveOptions, Silent};
+use contourmaps::features::Features;
 use contourmaps::io::load_collection;
 use contourmaps::output::{write_run, Staging};
 use contourmaps::pipeline::{pairs_to_match, prepare, run, NoProgress, RunOptions};
@@ -130,7 +131,12 @@ fn nearest_neighbour_graph_of_the_airplanes() {
 #[test]
 fn airplanes_with_eight_neighbours_end_to_end() {
     let collection = airplanes();
-    let options = RunOptions::default().with_neighbors(Some(8));
+    // Curvature: with multiscale, which `--features auto` picks here, a cluster of designs
+    // settles off against the rest in this sparse graph (final mean 0.088, README, Known
+    // limits), which is not what this test is about.
+    let options = RunOptions::default()
+        .with_features(Features::Curvature)
+        .with_neighbors(Some(8));
     let result = run(&collection, &options, &NoProgress).unwrap();
     let n = result.shapes.len();
     let graph = result.initial.pairs().count();

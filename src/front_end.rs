@@ -1,0 +1,86 @@
+//! [`Features::Auto`]: choosing the front end per collection by how well a smooth warp of the
+//! plane explains its DTW maps ([`crate::planar_fit`]).
+//!
+//! Every candidate's DTW maps are computed and scored by their mean warp residual; a wrong
+//! map folds the plane, so the front end with fewer wrong maps scores lower. The paper's
+//! curvature is kept unless another candidate's score is below [`SWITCH_MARGIN`] times its
+//! own: near ties are noise, and a wrong switch costs more than a missed one.
+
+use crate::features::Features;
+
+/// Another front end replaces curvature only when its mean warp residual is below this
+/// fraction of curvature's. Chosen on the tuning collections (docs/quality.md): 0.85 and 0.9
+/// gave the same, best, results there, and 0.85 is the more cautious.
+pub const SWITCH_MARGIN: f64 = 0.85;
+
+/// One candidate front end and the mean warp residual of its DTW maps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// The front end.
+    pub features: Features,
+    /// [`crate::planar_fit::mean_warp_residual`] of its DTW maps.
+    pub residual: f64,
+}
+
+/// The front end a run used, and how it was chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrontEnd {
+    /// The front end whose maps the run kept (never [`Features::Auto`]).
+    pub features: Features,
+    /// Under [`Features::Auto`], every candidate's score, in [`Features::CANDIDATES`] order;
+    /// empty when the front end was given.
+    pub candidates: Vec<Candidate>,
+}
+
+/// The front end [`Features::Auto`] keeps: the first candidate (curvature) unless the
+/// lowest-scoring other is below [`SWITCH_MARGIN`] times its score. Ties go to the earlier
+/// candidate.
+///
+/// # Panics
+/// When `candidates` is empty.
+pub fn choose(candidates: &[Candidate]) -> Features {
+    let (first, others) = candidates.split_first().expect("at least one candidate");
+    let best = others
+        .iter()
+        .fold(None::<&Candidate>, |best, c| match best {
+            Some(b) if b.residual <= c.residual => Some(b),
+            _ => Some(c),
+        });
+    match best {
+        Some(b) if b.residual < SWITCH_MARGIN * first.residual => b.features,
+        _ => first.features,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn candidates(scores: [f64; 3]) -> Vec<Candidate> {
+        Features::CANDIDATES
+            .iter()
+            .zip(scores)
+            .map(|(&features, residual)| Candidate { features, residual })
+            .collect()
+    }
+
+    #[test]
+    fn curvature_is_kept_unless_another_is_clearly_better() {
+        assert_eq!(
+            choose(&candidates([0.10, 0.09, 0.095])),
+            Features::Curvature
+        );
+        assert_eq!(choose(&candidates([0.10, 0.086, 0.2])), Features::Curvature);
+        assert_eq!(
+            choose(&candidates([0.10, 0.084, 0.2])),
+            Features::MultiScale
+        );
+        assert_eq!(choose(&candidates([0.10, 0.08, 0.05])), Features::Turning);
+        // Equal scores among the others: the earlier one.
+        assert_eq!(
+            choose(&candidates([0.10, 0.05, 0.05])),
+            Features::MultiScale
+        );
+        assert_eq!(choose(&candidates([0.0, 0.0, 0.0])), Features::Curvature);
+    }
+}
