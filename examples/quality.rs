@@ -393,7 +393,7 @@ fn main() {
                 row.consistency.0,
                 row.consistency.1,
                 row.seconds,
-                result.front_end.features.name()
+                result.front_end.as_ref().map_or("", |f| f.features.name())
             );
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);

@@ -71,9 +71,9 @@ fn main() {
     let files = contourmaps::io::interleaved_class_files(&root, "csv")
         .unwrap_or_else(|e| panic!("{}", e.full_message()));
     println!(
-        "| n | points | graph | maps | LP solver | read+prepare s | DTW s | optimize s | LP rows (first) | LP variables | rounds | stop | total s | peak MiB |"
+        "| n | points | graph | maps | front end | LP solver | read+prepare s | DTW s | optimize s | LP rows (first) | LP variables | rounds | stop | total s | peak MiB |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for n in sizes {
         let start = Instant::now();
         let collection =
@@ -104,9 +104,10 @@ fn main() {
         }
         let first = &result.improvement.iterations[0].lp;
         println!(
-            "| {n} | {points} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.2} | {:.0} |",
+            "| {n} | {points} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.2} | {:.0} |",
             sparse.map_or("complete".to_string(), |k| format!("{k} neighbours")),
             result.initial.pairs().count() / 2,
+            result.front_end.as_ref().map_or("", |f| f.features.name()),
             solver.name(),
             read + t.prepare,
             t.dtw,

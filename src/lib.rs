@@ -6,7 +6,9 @@
 //!
 //! 1. [`io::load_collection`] reads outlines (SVG, polylines) and their annotations;
 //! 2. [`resample()`] spaces N points equally by arc length and [`curvature()`] describes them;
-//! 3. [`pairwise_dtw`] aligns every pair by exact cyclic DTW on curvature ([`dtw`]);
+//! 3. [`pairwise_dtw`] aligns every pair by exact cyclic DTW on curvature ([`dtw`]), or on
+//!    the richer signals of [`features`], chosen per collection by how well a smooth warp of
+//!    the plane explains each front end's maps ([`front_end`], [`planar_fit`]);
 //! 4. [`consistency::improve`] runs Algorithm 1 (3-cycle costs, the LP of Problem 2, shortest
 //!    paths, composition) to replace bad maps by compositions of good ones;
 //! 5. [`eval`] measures accuracy against labels and landmarks; [`pipeline::run`] does it all

@@ -437,10 +437,12 @@ fn finish_run(
     let out = staging.target().to_path_buf();
     staging.commit()?;
     let rows = &result.improvement.iterations;
+    let features = result.front_end.as_ref().map_or(String::new(), |f| {
+        format!("features {}, ", front_end_text(f))
+    });
     eprintln!(
-        "{} shapes, features {}, {} ({}, {} rounds), consistency {:.4} → {:.4}; wrote {}",
+        "{} shapes, {features}{} ({}, {} rounds), consistency {:.4} → {:.4}; wrote {}",
         result.shapes.len(),
-        front_end_text(&result.front_end),
         result.options.method.name(),
         result.improvement.stop.as_str(),
         rows.len() - 1,

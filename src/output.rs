@@ -176,7 +176,7 @@ struct Summary<'a> {
     landmark_error: Option<Before<Stats>>,
     options: serde_json::Value,
     /// The front end the DTW maps came from, and under `--features auto` every candidate's
-    /// mean warp residual.
+    /// mean warp residual; null for maps given to `improve`.
     front_end: serde_json::Value,
     skipped: &'a [SkippedShape],
     timings: Timings,
@@ -438,13 +438,18 @@ pub fn write_run(result: &RunResult, staging: &Staging, skipped: &[SkippedShape]
             "noise_floor": result.options.improve.noise_floor,
             "lp_generation": result.options.improve.lp.generation,
         }),
-        front_end: serde_json::json!({
-            "features": result.front_end.features.name(),
-            "candidates": result.front_end.candidates.iter().map(|c| serde_json::json!({
-                "features": c.features.name(),
-                "warp_residual": c.residual,
-            })).collect::<Vec<_>>(),
-        }),
+        front_end: result
+            .front_end
+            .as_ref()
+            .map_or(serde_json::Value::Null, |f| {
+                serde_json::json!({
+                    "features": f.features.name(),
+                    "candidates": f.candidates.iter().map(|c| serde_json::json!({
+                        "features": c.features.name(),
+                        "warp_residual": c.residual,
+                    })).collect::<Vec<_>>(),
+                })
+            }),
         skipped,
         timings: Timings {
             stages: result.timings,

@@ -249,9 +249,9 @@ pub struct RunResult {
     /// The options the run used.
     pub options: RunOptions,
     /// The front end whose DTW maps the run started from (under [`Features::Auto`], the
-    /// one chosen and every candidate's score). For maps given from elsewhere
-    /// ([`improve_maps`] alone), [`RunOptions::features`] with no candidates.
-    pub front_end: FrontEnd,
+    /// one chosen and every candidate's score); `None` for maps given from elsewhere
+    /// ([`improve_maps`] alone).
+    pub front_end: Option<FrontEnd>,
 }
 
 impl RunResult {
@@ -341,7 +341,7 @@ pub fn run(
     )?;
     result.timings.prepare = prepare_seconds;
     result.timings.dtw = dtw_seconds;
-    result.front_end = front_end;
+    result.front_end = Some(front_end);
     Ok(result)
 }
 
@@ -378,8 +378,8 @@ pub fn match_pairs(
 /// With a given [`RunOptions::features`] the shapes' own signals are aligned. Under
 /// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
 /// (the signals computed from the shapes), each candidate's maps are scored by
-/// [`mean_warp_residual`], and [`crate::front_end::choose`] picks whose maps are returned;
-/// [`adopt_front_end`] then gives the shapes that front end's signals.
+/// [`mean_warp_residual`], and [`crate::front_end::choose`] picks the one whose maps are
+/// returned; [`adopt_front_end`] then gives the shapes that front end's signals.
 ///
 /// # Complexity
 /// That of the pairwise DTW, once per candidate, plus O(n² · N) for the scores.
@@ -541,10 +541,7 @@ pub fn improve_maps(
         accuracy,
         timings,
         options: options.clone(),
-        front_end: FrontEnd {
-            features: options.features,
-            candidates: Vec::new(),
-        },
+        front_end: None,
     })
 }
 
@@ -629,7 +626,7 @@ pub fn compare(
                 &options.clone().with_method(method),
                 progress,
             )?;
-            result.front_end = front_end.clone();
+            result.front_end = Some(front_end.clone());
             Ok(Comparison {
                 method,
                 result,

@@ -165,6 +165,18 @@ fn run_writes_every_file_of_the_contract() {
     assert_eq!(summary["points"], 48);
     assert!(summary["label_error"]["initial"]["mean"].is_number());
     assert!(summary["timings"]["dtw"].is_number());
+    // The default front end is chosen among three, each scored.
+    assert_eq!(summary["options"]["features"], "auto");
+    let candidates = summary["front_end"]["candidates"].as_array().unwrap();
+    let names: Vec<&str> = candidates
+        .iter()
+        .map(|c| c["features"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["curvature", "multiscale", "turning"]);
+    assert!(candidates
+        .iter()
+        .all(|c| (0.0..=1.0).contains(&c["warp_residual"].as_f64().unwrap())));
+    assert!(names.contains(&summary["front_end"]["features"].as_str().unwrap()));
     let reasons = [
         "converged",
         "consistency below threshold",
@@ -292,6 +304,11 @@ fn stages_as_commands_reproduce_run() {
                 "{maps}: {file}"
             );
         }
+        // Maps from elsewhere: no front end to report.
+        let summary: serde_json::Value =
+            serde_json::from_slice(&fs::read(Path::new(&out).join("summary.json")).unwrap())
+                .unwrap();
+        assert!(summary["front_end"].is_null(), "{}", summary["front_end"]);
     }
     contourmaps(&[
         "eval",
@@ -403,6 +420,11 @@ fn front_end_options_are_checked_and_recorded() {
     let summary: serde_json::Value =
         serde_json::from_slice(&fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["options"]["features"], "multiscale");
+    assert_eq!(summary["front_end"]["features"], "multiscale");
+    assert_eq!(
+        summary["front_end"]["candidates"].as_array().unwrap().len(),
+        0
+    );
     assert_eq!(summary["options"]["step_penalty"], 0.5);
     let turning = tmp.path().join("turning");
     run(

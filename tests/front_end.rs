@@ -131,6 +131,6 @@ fn auto_keeps_exactly_the_chosen_front_ends_maps() {
     assert_eq!(maps, direct);
     // The whole run reports the same choice and starts from the same maps.
     let result = run(&collection, &options, &NoProgress).expect("run");
-    assert_eq!(result.front_end, front_end);
+    assert_eq!(result.front_end, Some(front_end));
     assert_eq!(result.initial, direct.maps);
 }
