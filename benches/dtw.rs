@@ -1,8 +1,10 @@
 //! Cyclic DTW with its path at growing sizes, fast (divide and conquer) against every shift,
-//! plain and with the pipeline's default step penalty; and the mean over 780 varied pairs.
+//! plain and with the pipeline's default step penalty; the mean over 780 varied pairs; and
+//! the warp residual that `--features auto` scores each DTW map by.
 
 use contourmaps::dtw::{align_cyclic_brute_force, CyclicDtw};
 use contourmaps::pipeline::DEFAULT_STEP_PENALTY;
+use contourmaps::planar_fit::warp_residual;
 use contourmaps::{curvature, io, resample};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::path::Path;
@@ -72,5 +74,29 @@ fn bench_dtw_pairs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_dtw, bench_dtw_pairs);
+/// One map's warp residual ([`contourmaps::planar_fit::warp_residual`]) at growing sizes: a
+/// DTW map between two real outlines, so the fit sees a realistic map.
+fn bench_warp_residual(c: &mut Criterion) {
+    let mut group = c.benchmark_group("warp_residual");
+    for points in [64, 256, 1024] {
+        let outline = |class: &str, number: usize| {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../shared/data/mpeg7")
+                .join(class)
+                .join(format!("{class}-{number:02}.csv"));
+            resample(&io::read_polyline(&path).expect("mpeg7 outline"), points)
+        };
+        let (a, b) = (outline("apple", 1), outline("apple", 2));
+        let (map, _) = CyclicDtw::new()
+            .with_step_penalty(DEFAULT_STEP_PENALTY)
+            .align(&curvature(&a, 0.01), &curvature(&b, 0.01))
+            .maps();
+        group.bench_with_input(BenchmarkId::from_parameter(points), &points, |bench, _| {
+            bench.iter(|| warp_residual(&a.points, &b.points, &map))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_dtw, bench_dtw_pairs, bench_warp_residual);
 criterion_main!(benches);
