@@ -76,8 +76,11 @@ fn sparse_instance(n: usize) -> Vec<TriangleCost> {
     use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
     let collection = outline_collection(Path::new("mpeg7"), &mpeg7_files(n), &Default::default())
         .expect("mpeg7 outlines");
+    // Curvature's maps: the instances the README's figures were measured on (the front end
+    // does not matter to the LP, and one DTW is cheaper than auto's three).
     let options = RunOptions::default()
         .with_points(64)
+        .with_features(contourmaps::features::Features::Curvature)
         .with_neighbors(Some(20));
     let (prepared, _) = prepare(&collection, &options);
     let maps = match_pairs(&prepared, &options, &NoProgress).maps;

@@ -58,7 +58,10 @@ fn main() {
         .and_then(|i| args.get(i + 1)?.parse().ok())
         .unwrap_or(128);
     let collection = load_collection(&folder, &LoadOptions::default()).expect("collection reads");
-    let options = RunOptions::default().with_points(points);
+    // The paper's front end: the experiment is about Algorithm 1 repairing mirrored maps.
+    let options = RunOptions::default()
+        .with_points(points)
+        .with_features(contourmaps::features::Features::Curvature);
     let (shapes, label_names) = prepare(&collection, &options);
     let straight = match_pairs(&shapes, &options, &NoProgress).maps;
     let symmetry: Vec<ContourMap> = shapes

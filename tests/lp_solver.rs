@@ -127,8 +127,11 @@ fn mpeg7_graph_triangles(n: usize, k: usize, points: usize) -> Vec<TriangleCost>
     let mut files = contourmaps::io::interleaved_class_files(&root, "csv").expect("mpeg7 folder");
     files.truncate(n);
     let collection = outline_collection(&root, &files, &Default::default()).expect("mpeg7");
+    // Curvature's maps: any front end gives a real instance, and one DTW is cheaper than
+    // auto's three.
     let options = RunOptions::default()
         .with_points(points)
+        .with_features(contourmaps::features::Features::Curvature)
         .with_neighbors(Some(k));
     let (prepared, _) = prepare(&collection, &options);
     let maps = match_pairs(&prepared, &options, &NoProgress).maps;
