@@ -40,12 +40,10 @@ pub struct FrontEnd {
 /// When `candidates` is empty.
 pub fn choose(candidates: &[Candidate]) -> Features {
     let (first, others) = candidates.split_first().expect("at least one candidate");
+    // `min_by` keeps the first of equal minima.
     let best = others
         .iter()
-        .fold(None::<&Candidate>, |best, c| match best {
-            Some(b) if b.residual <= c.residual => Some(b),
-            _ => Some(c),
-        });
+        .min_by(|a, b| a.residual.total_cmp(&b.residual));
     match best {
         Some(b) if b.residual < SWITCH_MARGIN * first.residual => b.features,
         _ => first.features,
