@@ -4,7 +4,7 @@
 
 use contourmaps::dtw::{align_cyclic_brute_force, CyclicDtw};
 use contourmaps::pipeline::DEFAULT_STEP_PENALTY;
-use contourmaps::planar_fit::warp_residual;
+use contourmaps::planar_fit::{mean_warp_residual, warp_residual};
 use contourmaps::{curvature, io, resample};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::path::Path;
@@ -98,5 +98,27 @@ fn bench_warp_residual(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_dtw, bench_dtw_pairs, bench_warp_residual);
+/// The mean warp residual of a whole collection's DTW maps (`data/airplanes`, 380 maps at
+/// 256 points), as `--features auto` scores each candidate.
+fn bench_mean_warp_residual(c: &mut Criterion) {
+    use contourmaps::pipeline::{match_pairs, prepare, NoProgress, RunOptions};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/airplanes");
+    let collection = io::load_collection(&dir, &Default::default()).expect("data/airplanes");
+    let options = RunOptions::default().with_features(contourmaps::features::Features::Curvature);
+    let (shapes, _) = prepare(&collection, &options);
+    let maps = match_pairs(&shapes, &options, &NoProgress).maps;
+    let points: Vec<&[nalgebra::Point2<f64>]> =
+        shapes.iter().map(|s| s.shape.points.as_slice()).collect();
+    c.bench_function("mean_warp_residual/airplanes_256", |bench| {
+        bench.iter(|| mean_warp_residual(&points, &maps))
+    });
+}
+
+criterion_group!(
+    benches,
+    bench_dtw,
+    bench_dtw_pairs,
+    bench_warp_residual,
+    bench_mean_warp_residual
+);
 criterion_main!(benches);

@@ -491,8 +491,8 @@ fn maps(args: &MapsArgs) -> Result<()> {
     set_threads(args.threads)?;
     let staging = stage(&args.out)?;
     let (collection, _) = args.input.load()?;
-    let (shapes, _) = pipeline::prepare(&collection, &options);
-    let (pairwise, front_end) = pipeline::match_pairs_choosing(&shapes, &options, &Bars::new());
+    let (mut shapes, _) = pipeline::prepare(&collection, &options);
+    let (pairwise, front_end) = pipeline::match_pairs_choosing(&mut shapes, &options, &Bars::new());
     write_matching(&shapes, &pairwise, &staging)?;
     staging.commit()?;
     eprintln!(

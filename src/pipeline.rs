@@ -205,7 +205,7 @@ pub struct PreparedShape {
     pub shape: Shape,
     /// The feature signal DTW aligns (scale-invariant curvature, at one or several scales, or
     /// with the turning function); under [`Features::Auto`], the chosen front end's once
-    /// [`adopt_front_end`] has run.
+    /// [`match_pairs_choosing`] has run.
     pub signal: Signal,
     /// Ground truth on the resampled points.
     pub truth: Truth,
@@ -328,8 +328,7 @@ pub fn run(
     let (mut shapes, label_names) = prepare(collection, options);
     let prepare_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let (initial, front_end) = match_pairs_choosing(&shapes, options, progress);
-    adopt_front_end(&mut shapes, &front_end, options.smoothing);
+    let (initial, front_end) = match_pairs_choosing(&mut shapes, options, progress);
     let dtw_seconds = start.elapsed().as_secs_f64();
     let mut result = improve_maps(
         shapes,
@@ -363,14 +362,14 @@ pub fn pairs_to_match(shapes: &[PreparedShape], options: &RunOptions) -> Vec<(us
 }
 
 /// Cyclic DTW between the pairs of prepared shapes [`pairs_to_match`] picks, with
-/// [`RunOptions::reflections`] and [`RunOptions::step_penalty`]: [`match_pairs_choosing`]
-/// without the record of the front end.
+/// [`RunOptions::reflections`] and [`RunOptions::step_penalty`]: the maps of
+/// [`match_pairs_choosing`], leaving the shapes as they are.
 pub fn match_pairs(
     shapes: &[PreparedShape],
     options: &RunOptions,
     progress: &dyn Progress,
 ) -> PairwiseMaps {
-    match_pairs_choosing(shapes, options, progress).0
+    align_front_end(shapes, options, progress).0
 }
 
 /// [`match_pairs`], and the front end whose maps it returns.
@@ -378,16 +377,32 @@ pub fn match_pairs(
 /// With a given [`RunOptions::features`] the shapes' own signals are aligned. Under
 /// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
 /// (the signals computed from the shapes), each candidate's maps are scored by
-/// [`mean_warp_residual`], and [`crate::front_end::choose`] picks the one whose maps are
-/// returned; [`adopt_front_end`] then gives the shapes that front end's signals.
+/// [`mean_warp_residual`], [`crate::front_end::choose`] picks the one whose maps are
+/// returned, and the shapes take that front end's signals.
 ///
 /// # Complexity
 /// That of the pairwise DTW, once per candidate, plus O(n² · N) for the scores.
 pub fn match_pairs_choosing(
-    shapes: &[PreparedShape],
+    shapes: &mut [PreparedShape],
     options: &RunOptions,
     progress: &dyn Progress,
 ) -> (PairwiseMaps, FrontEnd) {
+    let (maps, front_end, signals) = align_front_end(shapes, options, progress);
+    if let Some(signals) = signals {
+        for (shape, signal) in shapes.iter_mut().zip(signals) {
+            shape.signal = signal;
+        }
+    }
+    (maps, front_end)
+}
+
+/// The work of [`match_pairs_choosing`]; under [`Features::Auto`] also the chosen front
+/// end's signals, one per shape.
+fn align_front_end(
+    shapes: &[PreparedShape],
+    options: &RunOptions,
+    progress: &dyn Progress,
+) -> (PairwiseMaps, FrontEnd, Option<Vec<Signal>>) {
     let pairs = pairs_to_match(shapes, options);
     let candidates: &[Features] = match options.features {
         Features::Auto => &Features::CANDIDATES,
@@ -405,45 +420,35 @@ pub fn match_pairs_choosing(
             features: options.features,
             candidates: Vec::new(),
         };
-        (maps, front_end)
+        (maps, front_end, None)
     } else {
         let points: Vec<&[nalgebra::Point2<f64>]> =
             shapes.iter().map(|s| s.shape.points.as_slice()).collect();
-        let mut scored: Vec<(Candidate, PairwiseMaps)> = candidates
+        let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = candidates
             .iter()
             .map(|&features| {
                 let signals: Vec<Signal> = shapes
                     .iter()
                     .map(|s| Signal::of(&s.shape, features, options.smoothing))
                     .collect();
-                let signals: Vec<&Signal> = signals.iter().collect();
-                let maps = align_signals(&signals, &pairs, options, &on_pair);
+                let borrowed: Vec<&Signal> = signals.iter().collect();
+                let maps = align_signals(&borrowed, &pairs, options, &on_pair);
                 let residual = mean_warp_residual(&points, &maps.maps);
-                (Candidate { features, residual }, maps)
+                (Candidate { features, residual }, maps, signals)
             })
             .collect();
-        let scores: Vec<Candidate> = scored.iter().map(|(c, _)| *c).collect();
+        let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
         let chosen = choose(&scores);
         let at = scores.iter().position(|c| c.features == chosen);
-        let maps = scored.swap_remove(at.expect("the choice is a candidate")).1;
+        let (_, maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
         let front_end = FrontEnd {
             features: chosen,
             candidates: scores,
         };
-        (maps, front_end)
+        (maps, front_end, Some(signals))
     };
     progress.finish();
     result
-}
-
-/// Gives each shape the signal of the front end matching used, when [`Features::Auto`] chose
-/// one other than the curvature [`prepare`] computed.
-pub fn adopt_front_end(shapes: &mut [PreparedShape], front_end: &FrontEnd, smoothing: f64) {
-    if !front_end.candidates.is_empty() && front_end.features != Features::Curvature {
-        for s in shapes {
-            s.signal = Signal::of(&s.shape, front_end.features, smoothing);
-        }
-    }
 }
 
 /// Pairwise DTW of one kind of signal (every shape's must be of the same kind).
@@ -612,8 +617,7 @@ pub fn compare(
 ) -> Result<Vec<Comparison>> {
     options.validate()?;
     let (mut shapes, label_names) = prepare(collection, options);
-    let (initial, front_end) = match_pairs_choosing(&shapes, options, progress);
-    adopt_front_end(&mut shapes, &front_end, options.smoothing);
+    let (initial, front_end) = match_pairs_choosing(&mut shapes, options, progress);
     Method::ALL
         .iter()
         .map(|&method| {

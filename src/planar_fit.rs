@@ -39,45 +39,73 @@ pub const WARP_DEGREE: usize = 3;
 /// When `map` does not have one image per point of `source` or an image is not a point of
 /// `target`.
 pub fn warp_residual(source: &[Point2<f64>], target: &[Point2<f64>], map: &ContourMap) -> f64 {
-    assert_eq!(map.len(), source.len(), "one image per source point");
-    let (from, _) = normalised(source);
-    let images: Vec<Point2<f64>> = map.image().iter().map(|&q| target[q as usize]).collect();
-    let (to, radius) = normalised(&images);
-    if radius <= 1e-9 * normalised(target).1 {
-        return 1.0;
-    }
-    let spread: f64 = to.iter().map(|p| p.coords.norm_squared()).sum();
-    let monomials = (WARP_DEGREE + 1) * (WARP_DEGREE + 2) / 2;
-    let design = DMatrix::from_fn(from.len(), monomials, |row, column| {
-        let (i, j) = exponents(column);
-        from[row].x.powi(i as i32) * from[row].y.powi(j as i32)
-    });
-    let goal = DMatrix::from_fn(to.len(), 2, |row, column| to[row][column]);
-    let Ok(fit) = design.clone().svd(true, true).solve(&goal, 1e-12) else {
-        return 1.0;
-    };
-    let residual = (design * fit - goal).norm_squared();
-    (residual / spread).min(1.0)
+    WarpBasis::of(source).residual(target, rms_radius(target), map)
 }
 
 /// The mean [`warp_residual`] over every map of `maps` (both directions of each pair), with
 /// `points[i]` the points of shape i. 1 when there are no maps.
 ///
-/// The maps are fitted in parallel and summed in a fixed order, so the result does not depend
-/// on the number of threads.
+/// Each shape's basis of warps is computed once and serves all its maps. The maps are fitted
+/// in parallel and summed in a fixed order, so the result does not depend on the number of
+/// threads.
 pub fn mean_warp_residual(points: &[&[Point2<f64>]], maps: &MapCollection) -> f64 {
+    let bases: Vec<WarpBasis> = points.par_iter().map(|p| WarpBasis::of(p)).collect();
+    let radii: Vec<f64> = points.iter().map(|p| rms_radius(p)).collect();
     let pairs: Vec<(usize, usize)> = maps.pairs().collect();
     let residuals: Vec<f64> = pairs
         .par_iter()
         .map(|&(i, j)| {
             let map = maps.get(i, j).expect("a listed pair has a map");
-            warp_residual(points[i], points[j], map)
+            bases[i].residual(points[j], radii[j], map)
         })
         .collect();
     if residuals.is_empty() {
         1.0
     } else {
         residuals.iter().sum::<f64>() / residuals.len() as f64
+    }
+}
+
+/// An orthonormal basis of the polynomial warps' values at one outline's points (the
+/// column space of its design matrix): the best warp of any images is their projection on it.
+struct WarpBasis {
+    /// N × r, r ≤ D: the left singular vectors of the design matrix whose singular values
+    /// are not negligible, so that a degenerate outline still projects exactly.
+    basis: DMatrix<f64>,
+}
+
+impl WarpBasis {
+    fn of(source: &[Point2<f64>]) -> WarpBasis {
+        let (from, _) = normalised(source);
+        let monomials = (WARP_DEGREE + 1) * (WARP_DEGREE + 2) / 2;
+        let design = DMatrix::from_fn(from.len(), monomials, |row, column| {
+            let (i, j) = exponents(column);
+            from[row].x.powi(i as i32) * from[row].y.powi(j as i32)
+        });
+        let svd = design.svd(true, false);
+        let u = svd.u.expect("left singular vectors were asked for");
+        let largest = svd.singular_values.max();
+        let kept: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&k| svd.singular_values[k] > 1e-12 * largest)
+            .collect();
+        WarpBasis {
+            basis: u.select_columns(&kept),
+        }
+    }
+
+    /// [`warp_residual`] of `map` onto `target`, whose root-mean-square radius is
+    /// `target_radius`.
+    fn residual(&self, target: &[Point2<f64>], target_radius: f64, map: &ContourMap) -> f64 {
+        assert_eq!(map.len(), self.basis.nrows(), "one image per source point");
+        let images: Vec<Point2<f64>> = map.image().iter().map(|&q| target[q as usize]).collect();
+        let (to, radius) = normalised(&images);
+        if radius <= 1e-9 * target_radius {
+            return 1.0;
+        }
+        let spread: f64 = to.iter().map(|p| p.coords.norm_squared()).sum();
+        let goal = DMatrix::from_fn(to.len(), 2, |row, column| to[row][column]);
+        let fitted = &self.basis * (self.basis.transpose() * &goal);
+        ((goal - fitted).norm_squared() / spread).min(1.0)
     }
 }
 
@@ -93,10 +121,8 @@ fn exponents(column: usize) -> (usize, usize) {
     unreachable!("column {column} is beyond degree {WARP_DEGREE}")
 }
 
-/// The points moved to their centroid and scaled to a mean squared radius of 1, so that the
-/// monomials are of order 1 whatever the outline's size; and their root-mean-square radius
-/// before scaling.
-fn normalised(points: &[Point2<f64>]) -> (Vec<Point2<f64>>, f64) {
+/// The centroid of the points and their root-mean-square distance from it.
+fn centre_and_radius(points: &[Point2<f64>]) -> (nalgebra::Vector2<f64>, f64) {
     let n = points.len().max(1) as f64;
     let centre = points
         .iter()
@@ -108,6 +134,18 @@ fn normalised(points: &[Point2<f64>]) -> (Vec<Point2<f64>>, f64) {
         .sum::<f64>()
         / n)
         .sqrt();
+    (centre, radius)
+}
+
+fn rms_radius(points: &[Point2<f64>]) -> f64 {
+    centre_and_radius(points).1
+}
+
+/// The points moved to their centroid and scaled to a mean squared radius of 1, so that the
+/// monomials are of order 1 whatever the outline's size; and their root-mean-square radius
+/// before scaling.
+fn normalised(points: &[Point2<f64>]) -> (Vec<Point2<f64>>, f64) {
+    let (centre, radius) = centre_and_radius(points);
     let scale = if radius > 0.0 { 1.0 / radius } else { 1.0 };
     let moved = points
         .iter()

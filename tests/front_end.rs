@@ -112,8 +112,8 @@ fn auto_keeps_exactly_the_chosen_front_ends_maps() {
     let collection = load_collection(&dir, &LoadOptions::default()).expect("data/airplanes loads");
     let options = quick_options();
     assert_eq!(options.features, Features::Auto, "auto is the default");
-    let (shapes, _) = prepare(&collection, &options);
-    let (maps, front_end) = match_pairs_choosing(&shapes, &options, &NoProgress);
+    let (mut shapes, _) = prepare(&collection, &options);
+    let (maps, front_end) = match_pairs_choosing(&mut shapes, &options, &NoProgress);
     let scored: Vec<Features> = front_end.candidates.iter().map(|c| c.features).collect();
     assert_eq!(scored, Features::CANDIDATES);
     assert!(front_end
@@ -125,8 +125,8 @@ fn auto_keeps_exactly_the_chosen_front_ends_maps() {
         front_end.features
     );
     let given = options.clone().with_features(front_end.features);
-    let (shapes, _) = prepare(&collection, &given);
-    let (direct, none) = match_pairs_choosing(&shapes, &given, &NoProgress);
+    let (mut shapes, _) = prepare(&collection, &given);
+    let (direct, none) = match_pairs_choosing(&mut shapes, &given, &NoProgress);
     assert!(none.candidates.is_empty());
     assert_eq!(maps, direct);
     // The whole run reports the same choice and starts from the same maps.

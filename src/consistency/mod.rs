@@ -532,9 +532,14 @@ fn largest_finite(costs: &[f64]) -> f64 {
 /// Shortest paths through the pairs of `maps` that have a map, under the symmetric edge
 /// `costs` ([`graph_costs`]), lengths within `tolerance` × the largest cost tying.
 fn path_trees(maps: &MapCollection, costs: &[f64], tolerance: f64) -> PathTrees {
+    trees_on(maps, &graph_costs(maps, costs), costs, tolerance)
+}
+
+/// [`path_trees`] on the graph's costs `weights` already computed from `costs`.
+fn trees_on(maps: &MapCollection, weights: &[f64], costs: &[f64], tolerance: f64) -> PathTrees {
     PathTrees::new(
         maps.shape_count(),
-        &graph_costs(maps, costs),
+        weights,
         tolerance * largest_finite(costs),
     )
 }
@@ -551,18 +556,12 @@ fn reroute(
     keep: Option<f64>,
 ) -> Result<(PathTrees, Vec<Vec<usize>>, MapCollection, usize)> {
     let n = current.shape_count();
-    let trees = path_trees(current, costs, tolerance);
-    // An edge of a sparse graph in no triangle counts as costly here as on the paths.
-    let kept: Vec<bool> = match keep {
-        Some(limit) => graph_costs(current, costs)
-            .into_iter()
-            .map(|c| c <= limit)
-            .collect(),
-        None => vec![false; n * n],
-    };
+    // An edge of a sparse graph in no triangle counts as costly for `keep` as on the paths.
+    let weights = graph_costs(current, costs);
+    let trees = trees_on(current, &weights, costs, tolerance);
     let mut paths = vec![Vec::new(); n * n];
     for (i, j) in current.pairs() {
-        paths[i * n + j] = if kept[i * n + j] {
+        paths[i * n + j] = if keep.is_some_and(|limit| weights[i * n + j] <= limit) {
             vec![i, j]
         } else {
             trees.path(i, j)
