@@ -70,6 +70,9 @@ pub enum Error {
     /// Maps given to the optimizer do not fit the shapes they claim to connect.
     #[error("inconsistent maps: {0}")]
     InvalidMaps(String),
+    /// The caller's [`crate::Progress::cancelled`] asked the work to stop before it finished.
+    #[error("cancelled before the work finished")]
+    Cancelled,
     /// The LP solver failed, which for Problem 2 (always feasible, bounded below) means a
     /// numerical breakdown of the backend.
     #[error("consistency LP failed: {0}")]

@@ -4,12 +4,14 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::front_end::FrontEnd;
-use contourmaps::output::{write_compare, write_eval, write_lps, write_matching, SkippedShape};
-use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
+use contourmaps::output::{
+    write_compare, write_eval, write_matching, write_run_folder, OutputOptions, SkippedShape,
+};
+use contourmaps::render::{compare_chart, stack_svg, RenderOptions};
 use contourmaps::{
     evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
-    write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection,
-    Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection, Method, Metric,
+    Prepared, Progress, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -483,19 +485,16 @@ fn finish_run(
     skipped: &[SkippedShape],
     output: &OutputArgs,
 ) -> Result<()> {
-    let bars = Bars::new();
-    write_run(result, &staging, skipped, &bars)?;
-    if output.export_lp {
-        write_lps(result, &staging)?;
-    }
-    if !output.no_render {
-        let options = RenderOptions::default()
+    let render = (!output.no_render).then(|| {
+        RenderOptions::default()
             .with_transfer(output.transfer)
-            .with_pairs(output.pair.clone());
-        render_run(result, &options, &staging, &bars).map_err(cli_error)?;
-    }
+            .with_pairs(output.pair.clone())
+    });
+    let options = OutputOptions::default()
+        .with_render(render)
+        .with_export_lp(output.export_lp);
     let out = staging.target().to_path_buf();
-    staging.commit()?;
+    write_run_folder(result, staging, skipped, &options, &Bars::new()).map_err(cli_error)?;
     let rows = &result.improvement.iterations;
     let features = result.front_end.as_ref().map_or(String::new(), |f| {
         format!("features {}, ", front_end_text(f))

@@ -1,4 +1,5 @@
-//! `Progress`: how long stages report their progress, and how Algorithm 1 shows its iterates.
+//! `Progress`: how long stages report their progress, how Algorithm 1 shows its iterates, and
+//! how a caller asks a run to stop.
 
 use crate::MapCollection;
 
@@ -19,6 +20,13 @@ pub trait Progress: Sync {
     /// Algorithm 1 (or a baseline) produced the collection Mᵏ (`iteration` k, M⁰ first, before
     /// its LP is solved): for evaluating every iterate as it appears.
     fn iterate(&self, _iteration: usize, _maps: &MapCollection) {}
+    /// True once the caller wants the work stopped (an interactive user pressed Ctrl-C, say).
+    /// Polled between pairs of the matching stage and between rounds of the optimization,
+    /// which then return [`crate::Error::Cancelled`] instead of finishing: a stop waits at
+    /// most for the pairs in flight or the round's LP. Cheap to call, from any thread.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// A [`Progress`] that reports nothing.

@@ -78,7 +78,8 @@ impl Method {
 /// [`Error::InvalidOption`] for options that fail [`ImproveOptions::validate`];
 /// [`Error::InvalidMaps`] when a map lacks its reverse, the metrics do not fit, or
 /// [`Method::Charpiat`] has no alignment cost for a map; [`Error::Lp`] when the LP backend
-/// fails.
+/// fails; [`Error::Cancelled`] when `progress` asks to stop ([`Progress::cancelled`], polled
+/// before each round).
 pub fn improve(
     maps: &MapCollection,
     metrics: &[Metric],
@@ -112,6 +113,9 @@ fn improve_with(
     options: &ImproveOptions,
     progress: &dyn Progress,
 ) -> Result<Improvement> {
+    if progress.cancelled() {
+        return Err(Error::Cancelled);
+    }
     let n = maps.shape_count();
     let method = options.method;
     let weights = match method {

@@ -402,6 +402,9 @@ fn algorithm1(
     let mut current = maps.clone();
     let mut iterations = Vec::new();
     loop {
+        if progress.cancelled() {
+            return Err(Error::Cancelled);
+        }
         let k = iterations.len();
         progress.iterate(k, &current);
         if k > 0 {

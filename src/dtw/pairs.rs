@@ -24,7 +24,9 @@ pub struct PairwiseMaps {
 /// so its signal is the target's read in reverse (each sample [`Sample::mirrored`]), and a
 /// path found against it is turned back into indices of the target, giving an
 /// orientation-reversing map. Pairs not listed get no map and no cost. `progress` advances by
-/// one per pair.
+/// one per pair; once it reports [`Progress::cancelled`], the pairs not yet started are left
+/// without a map (the caller, seeing the cancellation, discards the result:
+/// [`crate::match_pairs`] returns [`crate::Error::Cancelled`]).
 ///
 /// # Panics
 /// When a pair is not of two distinct shapes with `i < j < signals.len()`.
@@ -48,6 +50,9 @@ pub fn align_pairs<S: Sample>(
         .map_init(
             || CyclicDtw::new().with_step_penalty(options.step_penalty),
             |dtw, &(i, j)| {
+                if progress.cancelled() {
+                    return None;
+                }
                 let straight = dtw.align(&signals[i], &signals[j]);
                 let best = if options.reflections {
                     let reversed: Vec<S> = signals[j].iter().rev().map(|s| s.mirrored()).collect();
@@ -67,13 +72,17 @@ pub fn align_pairs<S: Sample>(
                     (straight.cost, straight.maps())
                 };
                 progress.advance(1);
-                best
+                Some(best)
             },
         )
         .collect();
     let mut maps = MapCollection::new(signals.iter().map(Vec::len).collect());
     let mut costs = PairTable::new(n);
-    for (&(i, j), (cost, (forward, backward))) in pairs.iter().zip(aligned) {
+    for (&(i, j), (cost, (forward, backward))) in pairs
+        .iter()
+        .zip(aligned)
+        .filter_map(|(pair, best)| Some((pair, best?)))
+    {
         costs.insert(i, j, cost);
         costs.insert(j, i, cost);
         maps.insert(i, j, forward)

@@ -10,7 +10,8 @@ use std::path::Path;
 /// the outline are rejected: they almost certainly belong to another shape or frame.
 pub const MAX_ANNOTATION_DISTANCE: f64 = 0.05;
 
-/// Reads `x,y,label` rows (header optional).
+/// Reads `x,y,label` rows (header optional). Each point must lie near `outline`; an empty
+/// `outline` checks nothing (for annotations read alone).
 ///
 /// # Errors
 /// [`Error::Input`] naming the file and line for unknown header columns, a missing column,
@@ -137,6 +138,9 @@ fn table<'a>(
 }
 
 fn near_outline(path: &Path, line: usize, p: Point2<f64>, outline: &Contour) -> Result<()> {
+    if outline.is_empty() {
+        return Ok(());
+    }
     let distance = outline.distance_to(p);
     let limit = MAX_ANNOTATION_DISTANCE * outline.diameter();
     if distance > limit {
@@ -197,6 +201,13 @@ mod tests {
             e.starts_with("b.labels.csv:1: unknown columns \"u,v,w\""),
             "{e}"
         );
+        // Read alone (an empty outline), a far point is kept.
+        let alone = parse_labels(
+            "50,50,away\n",
+            Path::new("b.labels.csv"),
+            &Contour::new(vec![]),
+        );
+        assert_eq!(alone.unwrap()[0].1, "away");
         let e = parse_landmarks("", Path::new("b.landmarks.csv"), &square()).unwrap_err();
         assert_eq!(e.to_string(), "b.landmarks.csv: no annotation rows");
     }

@@ -22,7 +22,7 @@ mod text;
 pub use annotations::{
     parse_labels, parse_landmarks, read_labels, read_landmarks, MAX_ANNOTATION_DISTANCE,
 };
-pub use polyline::{parse_polyline, read_polyline};
+pub use polyline::{outline_from_points, parse_polyline, read_polyline};
 pub use silhouette::{contour_from_image, read_silhouette};
 pub(crate) use simple::find_crossing;
 pub use svg::{contour_from_svg, read_svg, SvgOptions};

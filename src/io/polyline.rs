@@ -79,6 +79,46 @@ pub fn parse_polyline(text: &str, path: &Path) -> Result<Contour> {
         points.push(Point2::new(x, y));
         lines.push(row.line);
     }
+    checked(points, lines, path)
+}
+
+/// An outline from points held in memory (say, a NumPy array), checked as [`parse_polyline`]
+/// checks a file's rows: every coordinate finite, repeated vertices and a closing vertex equal
+/// to the first dropped, no crossing, at least 3 distinct points enclosing an area. `source`
+/// names the points in errors, and an error's line is the 1-based number of the point.
+///
+/// # Errors
+/// [`Error::Input`] for a non-finite point, and as [`read_polyline`] otherwise.
+///
+/// # Examples
+///
+/// ```
+/// use contourmaps::io::outline_from_points;
+/// use nalgebra::Point2;
+/// let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(x, y)| Point2::new(x, y));
+/// assert_eq!(outline_from_points(square.to_vec(), "a".as_ref()).unwrap().len(), 4);
+/// let e = outline_from_points(square[..2].to_vec(), "a".as_ref()).unwrap_err();
+/// assert_eq!(e.to_string(), "a: outline has 2 distinct point(s), need at least 3");
+/// ```
+pub fn outline_from_points(points: Vec<Point2<f64>>, source: &Path) -> Result<Contour> {
+    if let Some(k) = points
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+    {
+        let p = points[k];
+        return Err(Error::input_at(
+            source,
+            k + 1,
+            format!("point ({}, {}) is not finite", p.x, p.y),
+        ));
+    }
+    let lines = (1..=points.len()).collect();
+    checked(points, lines, source)
+}
+
+/// The checks shared by [`parse_polyline`] and [`outline_from_points`], on finite points
+/// with the line (or point number) of each.
+fn checked(points: Vec<Point2<f64>>, lines: Vec<usize>, path: &Path) -> Result<Contour> {
     let (points, lines) = dedup(points, lines);
     let contour = Contour::new(points);
     // Points on one line are a zero-area outline (validate_outline's message), not a
@@ -171,6 +211,29 @@ mod tests {
         let c = parse_polyline(text, Path::new("sq.csv")).unwrap();
         assert_eq!(c.len(), 4);
         assert!((c.signed_area().abs() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn points_in_memory_are_checked_like_rows() {
+        let p = |xy: &[(f64, f64)]| xy.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+        let source = Path::new("shape a");
+        let e = outline_from_points(p(&[(0.0, 0.0), (1.0, f64::NAN), (0.0, 1.0)]), source);
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "shape a:2: point (1, NaN) is not finite"
+        );
+        let e = outline_from_points(p(&[(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0)]), source);
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .starts_with("shape a:1: the outline crosses itself"),
+            "crossing"
+        );
+        let e = outline_from_points(p(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)]), source);
+        assert!(e.unwrap_err().to_string().contains("zero area"));
+        // The closing repeat is dropped, as from a file.
+        let square = p(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]);
+        assert_eq!(outline_from_points(square, source).unwrap().len(), 4);
     }
 
     #[test]

@@ -2,10 +2,13 @@
 //! folder that is moved into place only when complete and never at the cost of a user's
 //! files.
 //!
-//! [`write_run`] writes every table of a run, one function per file; [`write_matching`],
-//! [`write_eval`] and [`write_compare`] those of the other commands. Rows are sorted by
-//! shape name, so the same run gives the same bytes whatever the thread count (only
-//! `summary.json`'s `timings` measure the run).
+//! [`write_run`] writes every table of a run, one function per file; [`write_run_folder`]
+//! writes everything `contourmaps run` writes (tables, pictures, LPs) and moves it into place;
+//! [`write_matching`], [`write_eval`] and [`write_compare`] write the other commands' tables.
+//! Rows are sorted by shape name, so the same run gives the same bytes whatever the thread
+//! count (only `summary.json`'s `timings` measure the run). [`pairs_table`],
+//! [`iterations_table`] and [`summary_json`] give the content of those files without writing
+//! them.
 
 mod compare;
 mod maps;
@@ -16,14 +19,108 @@ mod summary;
 
 pub use compare::write_compare;
 pub use maps::{write_maps, write_points};
-pub use pairs::{write_eval, write_matching};
-pub use run_tables::write_lps;
+pub use pairs::{pairs_table, write_eval, write_matching};
+pub use run_tables::{iterations_table, write_lps};
 pub use staging::{Staging, MANIFEST};
-pub use summary::SkippedShape;
+pub use summary::{summary_json, SkippedShape};
 
 use crate::eval::{Accuracy, Stats};
 use crate::pipeline::RunResult;
+use crate::render::{render_run, RenderOptions};
 use crate::{Error, PairTable, Progress, Result};
+
+/// A table as a run writes it to CSV: the header and the rows, every cell as written (a
+/// missing value is an empty cell; numbers in Rust's shortest form that reads back to the
+/// same value).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Table {
+    /// The column names.
+    pub header: Vec<String>,
+    /// The rows, each with one cell per column.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn new(header: &[&str], rows: impl IntoIterator<Item = Vec<String>>) -> Table {
+        Table {
+            header: header.iter().map(|h| h.to_string()).collect(),
+            rows: rows.into_iter().collect(),
+        }
+    }
+
+    /// The table as CSV bytes, quoted wherever a field needs it.
+    ///
+    /// # Errors
+    /// [`Error::InvalidMaps`] when the CSV writer fails (never in memory).
+    pub fn to_csv(&self) -> Result<Vec<u8>> {
+        let header: Vec<&str> = self.header.iter().map(String::as_str).collect();
+        csv_bytes(&header, self.rows.iter().cloned())
+    }
+}
+
+/// What [`write_run_folder`] writes beside the tables.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct OutputOptions {
+    /// The pictures (plots, label transfers, `report.html`) and what they show; `None` writes
+    /// the tables only (`--no-render`).
+    ///
+    /// Default value: `Some(RenderOptions::default())`.
+    pub render: Option<RenderOptions>,
+    /// Also write each round's LP as `lp/round-K.mps` ([`write_lps`], `--export-lp`).
+    ///
+    /// Default value: false.
+    pub export_lp: bool,
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions {
+            render: Some(RenderOptions::default()),
+            export_lp: false,
+        }
+    }
+}
+
+impl OutputOptions {
+    /// Sets [`OutputOptions::render`].
+    pub fn with_render(mut self, value: Option<RenderOptions>) -> Self {
+        self.render = value;
+        self
+    }
+
+    /// Sets [`OutputOptions::export_lp`].
+    pub fn with_export_lp(mut self, value: bool) -> Self {
+        self.export_lp = value;
+        self
+    }
+}
+
+/// Writes everything `contourmaps run` (and `improve`) writes for `result` into `staging`,
+/// then moves it into place ([`Staging::commit`]): the tables ([`write_run`], listing
+/// `skipped` in `summary.json`), with [`OutputOptions::export_lp`] the LPs ([`write_lps`]),
+/// and with [`OutputOptions::render`] the pictures ([`render_run`]).
+///
+/// # Errors
+/// [`Error::InvalidOption`] for an LP export of a method that solves none, or a picture of a
+/// pair the run does not have; [`Error::Io`] when a file cannot be written; as
+/// [`Staging::commit`].
+pub fn write_run_folder(
+    result: &RunResult,
+    staging: Staging,
+    skipped: &[SkippedShape],
+    options: &OutputOptions,
+    progress: &dyn Progress,
+) -> Result<()> {
+    write_run(result, &staging, skipped, progress)?;
+    if options.export_lp {
+        write_lps(result, &staging)?;
+    }
+    if let Some(render) = &options.render {
+        render_run(result, render, &staging, progress)?;
+    }
+    staging.commit()
+}
 
 /// Writes every table of a run into `staging`: `shapes.csv`, points, maps, `pairs.csv`, `iterations.csv`,
 /// `usage.csv`, `usage.dot`, `confidence.csv`, `order.csv` and `summary.json` (which lists
@@ -44,7 +141,7 @@ pub fn write_run(
         &|| maps::write_points(&result.shapes, staging),
         &|| maps::write_maps(&result.initial, &names, "initial", staging),
         &|| maps::write_maps(result.final_maps(), &names, "final", staging),
-        &|| pairs::write_pairs(result, &names, staging),
+        &|| pairs::write_pairs(result, staging),
         &|| run_tables::write_iterations(result, staging),
         &|| run_tables::write_usage(result, &names, staging),
         &|| run_tables::write_confidence(result, &names, staging),

@@ -1,16 +1,22 @@
 //! `pairs.csv`: one row per ordered pair, as `run`, `maps` and `eval` write it.
 
 use super::maps::{write_maps, write_points};
-use super::{csv_bytes, opt, stats, Staging};
+use super::{csv_bytes, opt, stats, Staging, Table};
 use crate::eval::Accuracy;
 use crate::pipeline::{Matching, PreparedShape, RunResult};
 use crate::{Error, MapCollection, PairTable, Result};
 
-/// `pairs.csv` of a run: `source,target,dtw_cost,lp_cost,path` and, with truth, the label and
-/// landmark errors of the initial and final maps. With a sparse map graph, pairs outside it
-/// have no DTW map and no LP variable: their cost cells are empty, and their path is the
-/// completion's.
-pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Staging) -> Result<()> {
+/// `pairs.csv` of a run.
+pub(super) fn write_pairs(result: &RunResult, staging: &Staging) -> Result<()> {
+    staging.write("pairs.csv", &pairs_table(result).to_csv()?)
+}
+
+/// The table of `pairs.csv`: `source,target,dtw_cost,lp_cost,path` and, with truth, the
+/// label and landmark errors of the initial and final maps, one row per final map. With a
+/// sparse map graph, pairs outside it have no DTW map and no LP variable: their cost cells
+/// are empty, and their path is the completion's.
+pub fn pairs_table(result: &RunResult) -> Table {
+    let names = &result.names();
     let truth = result.has_truth();
     let first = &result.accuracy[0];
     let last = result.accuracy.last().expect("at least M⁰ is evaluated");
@@ -55,7 +61,7 @@ pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Stagin
         }
         row
     });
-    staging.write("pairs.csv", &csv_bytes(&header, rows)?)
+    Table::new(&header, rows)
 }
 
 /// Writes the files of `contourmaps maps`: points, the initial maps, and `pairs.csv` with

@@ -1,16 +1,22 @@
 //! The tables of a run beside its maps and pairs: `iterations.csv`, `usage.csv`, `usage.dot`,
 //! `confidence.csv`, `order.csv`, and with `--export-lp` the LPs themselves.
 
-use super::{csv_bytes, opt, stats, Staging};
+use super::{csv_bytes, opt, stats, Staging, Table};
 use crate::consistency::consensus::disagreements;
 use crate::consistency::lp::write_mps;
 use crate::consistency::Method;
 use crate::pipeline::RunResult;
 use crate::{Error, PairTable, Result};
 
-/// `iterations.csv`: one row per collection Mᵏ and the LP solved on it, with the mean errors
-/// when the collection has truth.
+/// `iterations.csv`.
 pub(super) fn write_iterations(result: &RunResult, staging: &Staging) -> Result<()> {
+    staging.write("iterations.csv", &iterations_table(result).to_csv()?)
+}
+
+/// The table of `iterations.csv`: one row per collection Mᵏ and the LP solved on it,
+/// `iteration,lp_objective,lp_constraints,consistency,maps_changed`, with the mean errors
+/// when the collection has truth.
+pub fn iterations_table(result: &RunResult) -> Table {
     let truth = result.has_truth();
     let mut header = vec![
         "iteration",
@@ -42,7 +48,7 @@ pub(super) fn write_iterations(result: &RunResult, staging: &Staging) -> Result<
             }
             row
         });
-    staging.write("iterations.csv", &csv_bytes(&header, rows)?)
+    Table::new(&header, rows)
 }
 
 /// `usage.csv` (how many final maps use each original map, the paper's Fig. 7c) and

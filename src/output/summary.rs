@@ -62,6 +62,22 @@ pub(super) fn write_summary(
     started: Instant,
     staging: &Staging,
 ) -> Result<()> {
+    let json = summary_json(result, skipped, started.elapsed().as_secs_f64())?;
+    staging.write("summary.json", json.as_bytes())
+}
+
+/// The text of `summary.json` (pretty-printed JSON): counts, stop reason, accuracy, options,
+/// the front end, the files `skipped` left out, and the timings, with `write_seconds` as the
+/// time spent writing the run.
+///
+/// # Errors
+/// [`Error::InvalidMaps`] when a value cannot be formatted (never for a result of
+/// [`crate::run`]).
+pub fn summary_json(
+    result: &RunResult,
+    skipped: &[SkippedShape],
+    write_seconds: f64,
+) -> Result<String> {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
     let last = result.accuracy.last().expect("at least M⁰ is evaluated");
@@ -116,10 +132,9 @@ pub(super) fn write_summary(
         skipped,
         timings: Timings {
             stages: result.timings,
-            write: started.elapsed().as_secs_f64(),
+            write: write_seconds,
         },
     };
-    let json = serde_json::to_vec_pretty(&summary)
-        .map_err(|e| Error::InvalidMaps(format!("cannot format summary: {e}")))?;
-    staging.write("summary.json", &json)
+    serde_json::to_string_pretty(&summary)
+        .map_err(|e| Error::InvalidMaps(format!("cannot format summary: {e}")))
 }

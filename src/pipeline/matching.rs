@@ -48,7 +48,9 @@ pub struct Matching {
 ///
 /// # Errors
 /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`];
-/// [`Error::InvalidMaps`] for a pair that is not of two distinct shapes `i < j` of `shapes`.
+/// [`Error::InvalidMaps`] for a pair that is not of two distinct shapes `i < j` of `shapes`;
+/// [`Error::Cancelled`] when `progress` asks to stop ([`Progress::cancelled`], polled between
+/// pairs).
 ///
 /// # Complexity
 /// One cyclic alignment per pair and candidate ([`crate::dtw::align_cyclic`]), plus
@@ -78,6 +80,10 @@ pub fn match_pairs(
     let matching = if candidates.is_empty() {
         let signals: Vec<&Signal> = shapes.iter().map(|s| &s.signal).collect();
         let PairwiseMaps { maps, costs } = align_signals(&signals, pairs, options, progress);
+        if progress.cancelled() {
+            progress.finish();
+            return Err(Error::Cancelled);
+        }
         Matching {
             maps,
             costs,
@@ -89,19 +95,21 @@ pub fn match_pairs(
     } else {
         let points: Vec<&[Point2<f64>]> =
             shapes.iter().map(|s| s.shape.points.as_slice()).collect();
-        let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = candidates
-            .iter()
-            .map(|&features| {
-                let signals: Vec<Signal> = shapes
-                    .iter()
-                    .map(|s| Signal::of(&s.shape, features, options.smoothing))
-                    .collect();
-                let borrowed: Vec<&Signal> = signals.iter().collect();
-                let maps = align_signals(&borrowed, pairs, options, progress);
-                let residual = mean_warp_residual(&points, &maps.maps);
-                (Candidate { features, residual }, maps, signals)
-            })
-            .collect();
+        let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = Vec::new();
+        for &features in candidates {
+            let signals: Vec<Signal> = shapes
+                .iter()
+                .map(|s| Signal::of(&s.shape, features, options.smoothing))
+                .collect();
+            let borrowed: Vec<&Signal> = signals.iter().collect();
+            let maps = align_signals(&borrowed, pairs, options, progress);
+            if progress.cancelled() {
+                progress.finish();
+                return Err(Error::Cancelled);
+            }
+            let residual = mean_warp_residual(&points, &maps.maps);
+            scored.push((Candidate { features, residual }, maps, signals));
+        }
         let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
         let chosen = choose(&scores);
         let at = scores.iter().position(|c| c.features == chosen);

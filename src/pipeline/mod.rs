@@ -169,7 +169,8 @@ impl RunResult {
 /// Runs the whole method on a collection: prepare, match, improve, evaluate.
 ///
 /// # Errors
-/// [`Error::InvalidOption`] for bad options, [`Error::Lp`] when the LP backend fails.
+/// [`Error::InvalidOption`] for bad options, [`Error::Lp`] when the LP backend fails,
+/// [`Error::Cancelled`] when `progress` asks to stop ([`Progress::cancelled`]).
 pub fn run(
     collection: &Collection,
     options: &RunOptions,
@@ -214,6 +215,9 @@ impl Progress for Evaluating<'_> {
     }
     fn finish(&self) {
         self.inner.finish();
+    }
+    fn cancelled(&self) -> bool {
+        self.inner.cancelled()
     }
     fn iterate(&self, iteration: usize, maps: &MapCollection) {
         let start = Instant::now();
