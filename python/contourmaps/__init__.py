@@ -72,6 +72,12 @@ Landmarks = Optional[Mapping[str, Tuple[float, float]]]
 # Checking arguments.
 
 
+def _native_layout(array: np.ndarray, dtype: Any) -> np.ndarray:
+    """``array`` as the native module reads it: C-contiguous and aligned (an array that
+    dask.distributed or pickle rebuilt from a byte buffer may be neither), copied if need be."""
+    return np.require(array, dtype=dtype, requirements=["C", "A"])
+
+
 def _numeric(value: Any, what: str) -> np.ndarray:
     array = np.asarray(value)
     if array.dtype == np.bool_ or array.dtype.kind not in "iuf":
@@ -83,7 +89,7 @@ def _outline(value: Any, what: str) -> np.ndarray:
     array = _numeric(value, what)
     if array.ndim != 2 or array.shape[1] != 2:
         raise Error(f"{what}: expected an (m, 2) array of (x, y) points, got shape {array.shape}")
-    return np.ascontiguousarray(array, dtype=np.float64)
+    return _native_layout(array, np.float64)
 
 
 def _points3(value: Any, what: str = "points") -> np.ndarray:
@@ -97,7 +103,7 @@ def _points3(value: Any, what: str = "points") -> np.ndarray:
     if array.ndim != 3 or array.shape[2] != 2 or array.shape[0] < 3 or array.shape[1] < 3:
         raise Error(f"{what}: expected an (n, N, 2) array of n ≥ 3 shapes of N ≥ 3 points, "
                     f"got shape {array.shape}")
-    return np.ascontiguousarray(array, dtype=np.float64)
+    return _native_layout(array, np.float64)
 
 
 def _integers(value: Any, what: str, ndim: int) -> np.ndarray:
@@ -108,7 +114,7 @@ def _integers(value: Any, what: str, ndim: int) -> np.ndarray:
         raise Error(f"{what}: expected {ndim} dimensions, got shape {array.shape}")
     if array.dtype.kind == "u" and array.size and array.max() > np.iinfo(np.int64).max:
         raise Error(f"{what}: values beyond int64")
-    return np.ascontiguousarray(array, dtype=np.int64)
+    return _native_layout(array, np.int64)
 
 
 def _count(value: Any, what: str, optional: bool = False) -> Optional[int]:
@@ -679,7 +685,7 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
     names = _names(names, n)
     maps = _integers(maps, "maps", 3)
     if costs is not None:
-        costs = np.ascontiguousarray(_numeric(costs, "costs"), dtype=np.float64)
+        costs = _native_layout(_numeric(costs, "costs"), np.float64)
     options = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
                             lp_solver, lp_generate, noise_floor)
     native = _native.improve(points, maps, costs, names, _labels(labels, names),

@@ -179,7 +179,7 @@ fn points_of(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Point2<f64>>> {
     }
     let values = array
         .as_slice()
-        .map_err(|_| invalid("expected a C-contiguous array"))?;
+        .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
     Ok(values
         .chunks_exact(2)
         .map(|p| Point2::new(p[0], p[1]))
@@ -207,7 +207,7 @@ fn shape_points(array: &PyReadonlyArray3<'_, f64>) -> PyResult<Vec<Vec<Point2<f6
     }
     let values = array
         .as_slice()
-        .map_err(|_| invalid("expected a C-contiguous array"))?;
+        .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
     let shapes: Vec<Vec<Point2<f64>>> = values
         .chunks_exact(2 * shape[1])
         .map(|s| s.chunks_exact(2).map(|p| Point2::new(p[0], p[1])).collect())
@@ -289,7 +289,7 @@ fn maps_of(array: &PyReadonlyArray3<'_, i64>, n: usize, len: usize) -> PyResult<
     }
     let values = array
         .as_slice()
-        .map_err(|_| invalid("expected a C-contiguous array"))?;
+        .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
     let mut maps = MapCollection::new(vec![len; n]);
     for i in 0..n {
         for j in 0..n {
@@ -977,7 +977,7 @@ fn align_pairs<'py>(
     }
     let flat = pairs
         .as_slice()
-        .map_err(|_| invalid("expected a C-contiguous array"))?;
+        .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
     let pairs: Vec<(usize, usize)> = flat
         .chunks_exact(2)
         .map(|p| {
@@ -1127,7 +1127,7 @@ fn improve(
             }
             let values = costs
                 .as_slice()
-                .map_err(|_| invalid("expected a C-contiguous array"))?;
+                .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
             let mut table = PairTable::new(n);
             for (i, j) in maps.pairs() {
                 let cost = values[i * n + j];

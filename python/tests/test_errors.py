@@ -65,14 +65,14 @@ def test_options_out_of_range_are_named_by_keyword():
         contourmaps.align(SQUARE, SQUARE, points=4)
     with pytest.raises(Error, match="invalid points: -1 is not a count"):
         contourmaps.resample(SQUARE, points=-1)
-    with pytest.raises(Error, match="invalid features: "fourier" is not one of"):
+    with pytest.raises(Error, match='invalid features: "fourier" is not one of'):
         contourmaps.align(SQUARE, SQUARE, features="fourier")
     with pytest.raises(Error, match="invalid step_penalty"):
         contourmaps.align(SQUARE, SQUARE, step_penalty=-1.0)
     collection = contourmaps.Collection([star(k) for k in range(3)])
     with pytest.raises(Error, match="invalid neighbors: 1 is below 2"):
         collection.run(neighbors=1)
-    with pytest.raises(Error, match="invalid method: "best" is not one of direct"):
+    with pytest.raises(Error, match='invalid method: "best" is not one of direct'):
         collection.run(method="best")
     with pytest.raises(Error, match="invalid threshold"):
         collection.run(threshold=float("nan"))
@@ -81,7 +81,7 @@ def test_options_out_of_range_are_named_by_keyword():
 
 
 def test_collections_refuse_duplicates_and_mismatches():
-    with pytest.raises(Error, match="two shapes named "a""):
+    with pytest.raises(Error, match='two shapes named "a"'):
         contourmaps.Collection([SQUARE, SQUARE, SQUARE], names=["a", "b", "a"])
     with pytest.raises(Error, match="2 names for 3 shapes"):
         contourmaps.Collection([SQUARE, SQUARE, SQUARE], names=["a", "b"])
