@@ -89,11 +89,16 @@ pub fn prepare(collection: &Collection, options: &AlignOptions) -> Prepared {
 /// `truth/NAME.labels.csv` and `truth/NAME.landmarks.csv` are read where they exist.
 ///
 /// # Errors
-/// [`crate::Error::Input`] for an unreadable annotation file.
+/// [`crate::Error::Io`] when `truth` cannot be listed; [`crate::Error::Input`] for an
+/// unreadable annotation file or one without a shape.
 pub fn shapes_from_points(
     points: Vec<(String, Vec<Point2<f64>>)>,
     truth: Option<&Path>,
 ) -> Result<Prepared> {
+    if let Some(folder) = truth {
+        let names: Vec<&str> = points.iter().map(|(name, _)| name.as_str()).collect();
+        crate::io::check_truth_folder(folder, &names)?;
+    }
     let mut label_names = Vec::new();
     let shapes = points
         .into_iter()
