@@ -43,35 +43,43 @@ pyo3::create_exception!(
 /// How often a waiting call runs Python's signal handlers.
 const SIGNAL_POLL: Duration = Duration::from_millis(20);
 
-/// A library option (`Struct::field`) by the keyword that sets it.
-fn keyword(option: &str) -> &str {
-    match option {
-        "AlignOptions::points" => "points",
-        "AlignOptions::smoothing" => "smoothing",
-        "AlignOptions::step_penalty" => "step_penalty",
-        "RunOptions::neighbors" => "neighbors",
-        "ImproveOptions::max_iterations" => "max_iter",
-        "ImproveOptions::consistency_threshold" => "threshold",
-        "ImproveOptions::noise_tolerance" => "noise_tolerance",
-        "ImproveOptions::stall_tolerance" => "stall_tolerance",
-        "ImproveOptions::noise_floor" => "noise_floor",
-        "ImproveOptions::method" => "method",
-        "RenderOptions::pairs" => "pairs",
-        other => other,
-    }
+/// The keywords that set library options (`Struct::field`), for errors in a Python user's
+/// words: the Python face's counterpart of the CLI's flag table.
+const KEYWORDS: [(&str, &str); 14] = [
+    ("AlignOptions::points", "points"),
+    ("AlignOptions::smoothing", "smoothing"),
+    ("AlignOptions::step_penalty", "step_penalty"),
+    ("RunOptions::neighbors", "neighbors"),
+    ("ImproveOptions::max_iterations", "max_iter"),
+    ("ImproveOptions::consistency_threshold", "threshold"),
+    ("ImproveOptions::noise_tolerance", "noise_tolerance"),
+    ("ImproveOptions::stall_tolerance", "stall_tolerance"),
+    ("ImproveOptions::noise_floor", "noise_floor"),
+    ("ImproveOptions::method", "method"),
+    ("RenderOptions::pairs", "pairs"),
+    ("RenderOptions::transfer", "transfer"),
+    ("LoadOptions::recursive", "recursive=True"),
+    ("LoadOptions::invert", "invert=True"),
+];
+
+/// `text` with every library option it names replaced by its keyword.
+fn in_keywords(text: &str) -> String {
+    KEYWORDS
+        .iter()
+        .fold(text.to_string(), |text, (option, keyword)| {
+            text.replace(option, keyword)
+        })
 }
 
 /// A library error as a Python exception: `contourmaps.Error` (a `ValueError`) with the
 /// library's message, options named by their keywords; `OSError` for a file that cannot be
 /// read or written; `KeyboardInterrupt` for a cancelled call.
 fn py_error(error: contourmaps::Error) -> PyErr {
+    let text = in_keywords(&error.full_message());
     match error {
-        contourmaps::Error::InvalidOption { option, reason } => {
-            Error::new_err(format!("invalid {}: {reason}", keyword(option)))
-        }
-        contourmaps::Error::Io { .. } => PyOSError::new_err(error.full_message()),
-        contourmaps::Error::Cancelled => PyKeyboardInterrupt::new_err(error.to_string()),
-        other => Error::new_err(other.full_message()),
+        contourmaps::Error::Io { .. } => PyOSError::new_err(text),
+        contourmaps::Error::Cancelled => PyKeyboardInterrupt::new_err(text),
+        _ => Error::new_err(text),
     }
 }
 
@@ -321,8 +329,12 @@ fn maps_of(array: &PyReadonlyArray3<'_, i64>, n: usize, len: usize) -> PyResult<
 
 type Labels<'py> = Option<(PyReadonlyArray2<'py, f64>, Vec<String>)>;
 type Landmarks = Option<Vec<(String, f64, f64)>>;
+/// Labelled points as the library holds them.
+type LabelPoints = Vec<(Point2<f64>, String)>;
+/// Named landmarks as the library holds them.
+type LandmarkPoints = Vec<(String, Point2<f64>)>;
 
-fn labels_of(labels: &Labels<'_>, what: &str) -> PyResult<Option<Vec<(Point2<f64>, String)>>> {
+fn labels_of(labels: &Labels<'_>, what: &str) -> PyResult<Option<LabelPoints>> {
     let Some((points, names)) = labels else {
         return Ok(None);
     };
@@ -342,7 +354,7 @@ fn labels_of(labels: &Labels<'_>, what: &str) -> PyResult<Option<Vec<(Point2<f64
     ))
 }
 
-fn landmarks_of(landmarks: &Landmarks, what: &str) -> PyResult<Option<Vec<(String, Point2<f64>)>>> {
+fn landmarks_of(landmarks: &Landmarks, what: &str) -> PyResult<Option<LandmarkPoints>> {
     let Some(landmarks) = landmarks else {
         return Ok(None);
     };

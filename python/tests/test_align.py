@@ -18,7 +18,6 @@ def test_read_gives_the_outline_a_collection_holds():
     outline = contourmaps.read(AIRPLANES / "prop_02.svg")
     assert outline.dtype == np.float64 and outline.shape[1] == 2
     assert np.array_equal(outline, collection.outlines[k])
-    # A polyline file reads as its rows.
     # A polyline file reads as its rows, less repeated vertices and a closing repeat.
     path = MPEG7 / "Bone" / "Bone-01.csv"
     rows = np.loadtxt(path, delimiter=",", skiprows=1)

@@ -157,3 +157,70 @@ def test_files_that_cannot_be_read(tmp_path):
     assert [(f.endswith("bad.csv"), "abc" in e) for f, e in kept.skipped] == [(True, True)]
     assert kept.run(points=16, features="curvature").summary["skipped"][0]["file"].endswith(
         "bad.csv")
+
+
+def copy_planes(folder, count, start=0):
+    """``count`` airplane SVGs from data/airplanes into ``folder``; their names."""
+    from conftest import AIRPLANES
+
+    folder.mkdir(parents=True, exist_ok=True)
+    files = sorted(AIRPLANES.glob("*.svg"))[start:start + count]
+    for f in files:
+        (folder / f.name).write_bytes(f.read_bytes())
+    return [f.stem for f in files]
+
+
+def test_bad_folders_name_the_problem(tmp_path):
+    with pytest.raises(OSError, match=r"cannot access .*missing: No such file"):
+        contourmaps.Collection.from_folder(tmp_path / "missing")
+    (tmp_path / "notes.txt.md").write_text("not a folder")
+    with pytest.raises(OSError, match="Not a directory"):
+        contourmaps.Collection.from_folder(tmp_path / "notes.txt.md")
+    # Class subfolders without recursive=True: refused, saying how to read them.
+    classes = tmp_path / "classes"
+    copy_planes(classes / "a", 2)
+    copy_planes(classes / "b", 2, start=2)
+    with pytest.raises(Error, match=r"classes: found 0 shapes, need at least 3 .*2 subfolders "
+                                    r"not read: add recursive=True to read them$"):
+        contourmaps.Collection.from_folder(classes)
+    assert contourmaps.Collection.from_folder(classes, recursive=True).classes == [
+        "a", "a", "b", "b"]
+    # Two files with one stem.
+    twice = tmp_path / "twice"
+    names = copy_planes(twice, 3)
+    (twice / f"{names[0]}.csv").write_text("0,0\n1,0\n1,1\n0,1\n")
+    with pytest.raises(Error, match=f'two shape files named "{names[0]}": .*; rename one'):
+        contourmaps.Collection.from_folder(twice)
+    # An annotation far from its outline: the file, the line and the distance.
+    far = tmp_path / "far"
+    names = copy_planes(far, 3)
+    (far / f"{names[1]}.labels.csv").write_text("x,y,label\n1e5,1e5,wing\n")
+    with pytest.raises(Error, match=rf"{names[1]}\.labels\.csv:2: point \(100000, 100000\) "
+                                    r"lies .* from the outline"):
+        contourmaps.Collection.from_folder(far)
+    # A broken SVG among good ones, and skip_bad=True keeping the rest.
+    broken = tmp_path / "broken"
+    copy_planes(broken, 3)
+    (broken / "torn.svg").write_text("<svg xmlns='http://www.w3.org/2000/svg'><path d='M 0 0")
+    with pytest.raises(Error, match=r"torn\.svg"):
+        contourmaps.Collection.from_folder(broken)
+    assert len(contourmaps.Collection.from_folder(broken, skip_bad=True)) == 3
+
+
+def test_bad_outputs_name_the_problem(tmp_path):
+    collection = contourmaps.Collection([star(k) for k in range(3)])
+    result = collection.run(points=16, features="curvature")
+    with pytest.raises(Error, match=r'^invalid pairs: no shape named "x"$'):
+        result.write(tmp_path / "out", pairs=[("x", "shape_1")])
+    with pytest.raises(Error, match="is both source and target"):
+        result.write(tmp_path / "out", pairs=[("shape_1", "shape_1")])
+    direct = collection.run(points=16, features="curvature", method="direct")
+    with pytest.raises(Error, match="^invalid method: direct solves no LP to export"):
+        direct.write(tmp_path / "out", export_lp=True)
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("keep me")
+    with pytest.raises(Error, match="mine"):
+        result.write(tmp_path / "mine")
+    assert (tmp_path / "mine" / "thesis.tex").read_text() == "keep me"
+    with pytest.raises(OSError):
+        result.write("/proc/no/such/place")
