@@ -7,15 +7,17 @@ Each round runs, alternately, in fresh processes:
 * ``contourmaps run data/airplanes --out TMP`` (the CLI, pictures included), and
 * ``python -c "import contourmaps; Collection.from_folder(...).run().write(TMP)"``,
 
-and prints the median wall time of each, the difference, the time ``import contourmaps``
-takes in a fresh interpreter (and a bare ``python -c pass``), and the stage timings both
-report in summary.json (prepare, dtw, optimize, evaluate, write), which measure the same
-library calls. Run it on an idle machine: the figures are medians over rounds, but a busy
-machine widens them.
+and prints the median wall time and CPU time (user + system, less sensitive to other load)
+of each, the differences, the time ``import contourmaps`` takes in a fresh interpreter (with
+``import numpy`` and a bare ``python -c pass`` beside it), and the stage timings both report
+in summary.json (prepare, dtw, optimize, evaluate, write), which measure the same library
+calls. Run it on an idle machine: the figures are medians over rounds, but a busy machine
+widens them.
 """
 
 import argparse
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -33,9 +35,14 @@ contourmaps.Collection.from_folder(sys.argv[1]).run().write(sys.argv[2])
 
 
 def wall(command):
+    """(wall seconds, CPU seconds: user + system) of running ``command`` in a new process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     subprocess.run(command, check=True, capture_output=True)
-    return time.perf_counter() - started
+    elapsed = time.perf_counter() - started
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return elapsed, cpu
 
 
 def stages(out):
@@ -48,37 +55,44 @@ def main():
     parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--cli", default=str(ROOT / "target" / "release" / "contourmaps"))
     args = parser.parse_args()
-    rows = {"cli": [], "python": [], "import": [], "bare": [], "cli_stages": [],
-            "python_stages": [], "cli_write": [], "python_write": []}
+    rows = {key: [] for key in ("cli", "python", "import", "numpy", "bare", "cli_cpu",
+                                "python_cpu", "import_cpu", "numpy_cpu", "bare_cpu",
+                                "cli_stages", "python_stages", "cli_write", "python_write")}
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(args.repeat + 1):
             cli_out, py_out = Path(tmp) / f"cli{k}", Path(tmp) / f"py{k}"
-            cli = wall([args.cli, "run", str(DATA), "--out", str(cli_out)])
-            python = wall([sys.executable, "-c", PYTHON_RUN, str(DATA), str(py_out)])
-            imported = wall([sys.executable, "-c", "import contourmaps"])
-            bare = wall([sys.executable, "-c", "pass"])
+            timed = {
+                "cli": wall([args.cli, "run", str(DATA), "--out", str(cli_out)]),
+                "python": wall([sys.executable, "-c", PYTHON_RUN, str(DATA), str(py_out)]),
+                "import": wall([sys.executable, "-c", "import contourmaps"]),
+                "numpy": wall([sys.executable, "-c", "import numpy"]),
+                "bare": wall([sys.executable, "-c", "pass"]),
+            }
             if k == 0:
                 continue  # warm the file cache
-            rows["cli"].append(cli)
-            rows["python"].append(python)
-            rows["import"].append(imported)
-            rows["bare"].append(bare)
+            for key, (seconds, cpu) in timed.items():
+                rows[key].append(seconds)
+                rows[f"{key}_cpu"].append(cpu)
             for who, out in (("cli", cli_out), ("python", py_out)):
                 work, write = stages(out)
                 rows[f"{who}_stages"].append(work)
                 rows[f"{who}_write"].append(write)
     m = {key: statistics.median(values) for key, values in rows.items()}
     print(f"data/airplanes, defaults (256 points, features auto, pictures), median of "
-          f"{args.repeat} rounds, wall seconds:")
-    print(f"  contourmaps run (CLI process)        {m['cli']:.3f}")
-    print(f"  python: import, run(), write()       {m['python']:.3f}")
-    print(f"  difference                           {m['python'] - m['cli']:+.3f}")
-    print(f"  python -c 'import contourmaps'       {m['import']:.3f}  "
-          f"(python -c pass: {m['bare']:.3f}; import alone {m['import'] - m['bare']:.3f})")
+          f"{args.repeat} rounds; wall seconds, CPU seconds (user + system):")
+    for label, key in [("contourmaps run (CLI process)", "cli"),
+                       ("python: import, run(), write()", "python"),
+                       ("python -c 'import contourmaps'", "import"),
+                       ("python -c 'import numpy'", "numpy"),
+                       ("python -c pass", "bare")]:
+        print(f"  {label:<34} {m[key]:7.3f}  {m[key + '_cpu']:7.3f}")
+    print(f"  {'python less CLI':<34} {m['python'] - m['cli']:+7.3f}  "
+          f"{m['python_cpu'] - m['cli_cpu']:+7.3f}")
+    print(f"  {'import contourmaps less pass':<34} {m['import'] - m['bare']:+7.3f}  "
+          f"{m['import_cpu'] - m['bare_cpu']:+7.3f}")
     print(f"  summary.json prepare+dtw+optimize+evaluate: CLI {m['cli_stages']:.3f}, "
           f"Python {m['python_stages']:.3f}")
     print(f"  summary.json write: CLI {m['cli_write']:.3f}, Python {m['python_write']:.3f}")
-
 
 if __name__ == "__main__":
     main()

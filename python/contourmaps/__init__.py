@@ -349,7 +349,10 @@ def align(a: Any, b: Any, points: int = 256, features: str = "auto", step_penalt
 
     Both maps come from one warping path. This is the matching stage of a collection run on
     a collection of two: with a fixed ``features`` the maps equal that pair's initial maps in
-    a run with the same options.
+    a run with the same options, ``initial[i, j]`` and ``initial[j, i]`` where ``a`` is shape
+    i, ``b`` shape j and i < j. A run aligns each pair from the shape whose name sorts first;
+    ``align(b, a)`` solves the same problem from the other side, whose optimal path may break
+    ties differently.
 
     Args:
         a, b: (m, 2) outlines (e.g. from :func:`read`).

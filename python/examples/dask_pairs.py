@@ -39,7 +39,8 @@ import contourmaps
 
 def distributed_run(client: Any, collection: contourmaps.Collection, *, points: int = 256,
                     features: str = "auto", neighbors: Optional[int] = None,
-                    batch: int = 256, **options: Any) -> Tuple[contourmaps.Result, str]:
+                    batch: int = 256, timings: Optional[Dict[str, float]] = None,
+                    **options: Any) -> Tuple[contourmaps.Result, str]:
     """``collection.run(points=..., features=..., neighbors=..., **options)`` with its
     pairwise stage on the cluster behind ``client``.
 
@@ -48,13 +49,26 @@ def distributed_run(client: Any, collection: contourmaps.Collection, *, points: 
     ``reflections`` are passed to the workers.
 
     Returns:
-        (result, front end chosen).
+        (result, front end chosen). When ``timings`` is given, it receives the wall seconds
+        of each part: ``prepare`` (resampling and the graph, local), ``pairwise`` (scattering
+        the points, aligning every batch on the cluster, gathering the maps), ``choose`` (the
+        front end, local) and ``improve`` (local).
     """
+    timings = {} if timings is None else timings
+    clock = time.perf_counter()
+
+    def lap(name: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        timings[name] = now - clock
+        clock = now
+
     matching = {k: options.pop(k) for k in ("smoothing", "step_penalty", "reflections")
                 if k in options}
     resampled = collection.resampled(points)
     pairs = collection.neighbor_pairs(neighbors, points)
     n = len(collection)
+    lap("prepare")
     # The points go to every worker once; each task carries only its batch of pairs.
     [shared] = client.scatter([resampled], broadcast=True)
     batches = [pairs[start:start + batch] for start in range(0, len(pairs), batch)]
@@ -69,37 +83,46 @@ def distributed_run(client: Any, collection: contourmaps.Collection, *, points: 
     for front, parts in futures.items():
         aligned = contourmaps.PairMaps.concatenate(client.gather(parts))
         assembled[front] = contourmaps.assemble_maps(n, pairs, aligned)
+    lap("pairwise")
     if features == "auto":
         chosen, _ = contourmaps.choose_front_end(
             resampled, {front: maps for front, (maps, _) in assembled.items()})
     else:
         chosen = features
     maps, costs = assembled[chosen]
+    lap("choose")
     result = contourmaps.improve(resampled, maps, costs=costs, names=collection.names,
                                  labels=collection.labels, landmarks=collection.landmarks,
                                  **options)
+    lap("improve")
     return result, chosen
 
 
 def compare(folder: str, *, points: int, features: str, neighbors: Optional[int], batch: int,
-            scheduler: Optional[str] = None, workers: int = 2) -> Dict[str, Any]:
-    """Runs ``folder`` on the cluster and locally; returns what was compared."""
+            scheduler: Optional[str] = None, workers: int = 2,
+            recursive: bool = False) -> Dict[str, Any]:
+    """Runs ``folder`` on the cluster and locally; returns what was compared, with the wall
+    seconds of the cluster's start, of each part of the distributed run (see
+    :func:`distributed_run`) and of the local run, with its own stage timings
+    (``summary.json``'s)."""
     from dask.distributed import Client, LocalCluster
 
-    collection = contourmaps.Collection.from_folder(folder)
+    collection = contourmaps.Collection.from_folder(folder, recursive=recursive)
+    timings: Dict[str, float] = {}
     started = time.perf_counter()
     if scheduler is None:
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            distributed, chosen = distributed_run(client, collection, points=points,
-                                                  features=features, neighbors=neighbors,
-                                                  batch=batch)
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
     else:
-        with Client(scheduler) as client:
-            distributed, chosen = distributed_run(client, collection, points=points,
-                                                  features=features, neighbors=neighbors,
-                                                  batch=batch)
-    cluster_seconds = time.perf_counter() - started
+        cluster = scheduler
+    with Client(cluster) as client:
+        client.wait_for_workers(1)
+        timings["cluster_start"] = time.perf_counter() - started
+        distributed, chosen = distributed_run(client, collection, points=points,
+                                              features=features, neighbors=neighbors,
+                                              batch=batch, timings=timings)
+    if scheduler is None:
+        cluster.close()
     started = time.perf_counter()
     local = collection.run(points=points, features=features, neighbors=neighbors)
     local_seconds = time.perf_counter() - started
@@ -110,8 +133,9 @@ def compare(folder: str, *, points: int, features: str, neighbors: Optional[int]
         "local_front_end": local.front_end,
         "initial_equal": distributed.initial.tobytes() == local.initial.tobytes(),
         "final_equal": distributed.final.tobytes() == local.final.tobytes(),
-        "cluster_seconds": cluster_seconds,
+        "timings": timings,
         "local_seconds": local_seconds,
+        "local_timings": local.summary["timings"],
     }
 
 
@@ -122,13 +146,20 @@ def main() -> None:
     parser.add_argument("--features", default="auto")
     parser.add_argument("--neighbors", type=int, default=None)
     parser.add_argument("--batch", type=int, default=256, help="pairs per task")
+    parser.add_argument("--recursive", action="store_true", help="read class subfolders")
+    parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
     parser.add_argument("--scheduler", default=None, help="a running scheduler's address")
     args = parser.parse_args()
     report = compare(args.folder, points=args.points, features=args.features,
-                     neighbors=args.neighbors, batch=args.batch, scheduler=args.scheduler)
+                     neighbors=args.neighbors, batch=args.batch, scheduler=args.scheduler,
+                     workers=args.workers, recursive=args.recursive)
+    t, local = report["timings"], report["local_timings"]
     print(f"{report['shapes']} shapes, {report['pairs']} pairs, front end "
-          f"{report['front_end']}; cluster {report['cluster_seconds']:.1f} s (with its "
-          f"start), local {report['local_seconds']:.1f} s")
+          f"{report['front_end']}")
+    print(f"cluster: start {t['cluster_start']:.2f} s, prepare {t['prepare']:.2f} s, pairwise "
+          f"{t['pairwise']:.2f} s, choose {t['choose']:.2f} s, improve {t['improve']:.2f} s")
+    print(f"local run: {report['local_seconds']:.2f} s (prepare {local['prepare']:.2f} s, "
+          f"pairwise {local['dtw']:.2f} s, optimize {local['optimize']:.2f} s)")
     same = report["final_equal"] and report["initial_equal"] and \
         report["front_end"] == report["local_front_end"]
     print("final maps equal the local run's, byte for byte" if same else "MAPS DIFFER")
