@@ -254,10 +254,33 @@ fn prepared_shapes(names: &[String], points: Vec<Vec<Point2<f64>>>) -> Vec<Prepa
         .collect()
 }
 
-/// The shapes' signals under `features`, as `prepare` computes them from the same points.
-fn with_signal(shapes: &mut [PreparedShape], features: Features, smoothing: f64) {
-    for shape in shapes {
-        shape.signal = contourmaps::features::Signal::of(&shape.shape, features, smoothing);
+/// The signals under `features` of the shapes that `pairs` names, as `prepare` computes them
+/// from the same points; the others keep none. A batch of a large collection's pairs names
+/// few of its shapes: on the 1,300 MPEG-7 shapes at 256 points, every shape's signal added
+/// about 50 ms to each call (a batch of 256 pairs takes about 0.4 s), the used ones' 7 ms.
+fn with_signal(
+    shapes: &mut [PreparedShape],
+    pairs: &[(usize, usize)],
+    features: Features,
+    smoothing: f64,
+) {
+    let mut used = vec![false; shapes.len()];
+    for &(i, j) in pairs {
+        for k in [i, j] {
+            if let Some(u) = used.get_mut(k) {
+                *u = true;
+            }
+        }
+    }
+    use contourmaps::features::Signal;
+    for (shape, used) in shapes.iter_mut().zip(used) {
+        shape.signal = match (used, features) {
+            (true, _) => Signal::of(&shape.shape, features, smoothing),
+            // Matching needs every signal of one kind; an unused shape's is never read.
+            (false, Features::MultiScale) => Signal::MultiScale(Vec::new()),
+            (false, Features::Turning) => Signal::Turning(Vec::new()),
+            (false, _) => Signal::Curvature(Vec::new()),
+        };
     }
 }
 
@@ -1000,7 +1023,7 @@ fn align_pairs<'py>(
     let names: Vec<String> = (0..n).map(|i| i.to_string()).collect();
     let mut shapes = prepared_shapes(&names, points);
     let matching = compute(py, threads, |progress| {
-        with_signal(&mut shapes, options.features, options.smoothing);
+        with_signal(&mut shapes, &pairs, options.features, options.smoothing);
         contourmaps::match_pairs(&mut shapes, &pairs, &options, progress)
     })?;
     let mut forward = Vec::with_capacity(pairs.len() * len);
