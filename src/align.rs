@@ -3,7 +3,7 @@
 
 use crate::features::Features;
 use crate::pipeline::{match_pairs, PreparedShape};
-use crate::{Contour, ContourMap, Error, NoProgress, Result};
+use crate::{Contour, ContourMap, ElasticOptions, Error, NoProgress, Refine, Result};
 use nalgebra::Point2;
 
 /// Fewest points per shape an alignment accepts: fewer cannot describe an outline's parts.
@@ -49,6 +49,17 @@ pub struct AlignOptions {
     ///
     /// Default value: false.
     pub reflections: bool,
+    /// How each pair's DTW maps are refined once the front end is chosen:
+    /// [`Refine::Elastic`] moves every point to where the outlines' own shape puts it (the
+    /// square-root-velocity distance after the best rotation, in a band around the DTW path;
+    /// [`crate::refine_pair`]). The front-end choice is made on the DTW maps either way.
+    ///
+    /// Default value: [`Refine::None`].
+    pub refine: Refine,
+    /// The elastic refinement's settings, used under [`Refine::Elastic`].
+    ///
+    /// Default value: [`ElasticOptions::default`].
+    pub elastic: ElasticOptions,
 }
 
 impl Default for AlignOptions {
@@ -59,6 +70,8 @@ impl Default for AlignOptions {
             features: Features::default(),
             step_penalty: DEFAULT_STEP_PENALTY,
             reflections: false,
+            refine: Refine::default(),
+            elastic: ElasticOptions::default(),
         }
     }
 }
@@ -94,11 +107,24 @@ impl AlignOptions {
         self
     }
 
+    /// Sets [`AlignOptions::refine`].
+    pub fn with_refine(mut self, value: Refine) -> Self {
+        self.refine = value;
+        self
+    }
+
+    /// Sets [`AlignOptions::elastic`].
+    pub fn with_elastic(mut self, value: ElasticOptions) -> Self {
+        self.elastic = value;
+        self
+    }
+
     /// Checks the values are usable.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], or
-    /// a negative or infinite step penalty.
+    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], a
+    /// negative or infinite step penalty, or elastic settings that fail
+    /// [`ElasticOptions::validate`].
     pub fn validate(&self) -> Result<()> {
         if !(MIN_POINTS..=MAX_POINTS).contains(&self.points) {
             return Err(Error::InvalidOption {
@@ -118,7 +144,7 @@ impl AlignOptions {
                 reason: format!("{} is outside 0..=0.25", self.smoothing),
             });
         }
-        Ok(())
+        self.elastic.validate()
     }
 }
 
@@ -131,6 +157,10 @@ pub struct PairAlignment {
     pub map_ba: ContourMap,
     /// The alignment's DTW cost (a mean cost per step of the warping path).
     pub cost: f64,
+    /// Under [`Refine::Elastic`], the pair's elastic distance after the refinement
+    /// ([`crate::ElasticAlignment::cost`]; NaN when the maps could not be refined); `None`
+    /// without refinement.
+    pub elastic_cost: Option<f64>,
     /// `a` resampled: the points `map_ab` maps from and `map_ba` maps to.
     pub points_a: Vec<Point2<f64>>,
     /// `b` resampled.
@@ -147,13 +177,15 @@ pub struct PairAlignment {
 /// warping path.
 ///
 /// This is the matching stage of a collection run on a collection of two; under
-/// [`Features::Auto`] the front end is chosen for this pair alone.
+/// [`Features::Auto`] the front end is chosen for this pair alone, and under
+/// [`Refine::Elastic`] the maps are then refined ([`crate::refine_pair`]).
 ///
 /// # Errors
 /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`].
 ///
 /// # Complexity
-/// O(N² log N) for N points per front end tried (Maes' divide and conquer over rotations).
+/// O(N² log N) for N points per front end tried (Maes' divide and conquer over rotations),
+/// plus O(band · N²) for the refinement.
 ///
 /// # Examples
 /// ```
@@ -192,6 +224,10 @@ pub fn align(a: &Contour, b: &Contour, options: &AlignOptions) -> Result<PairAli
     Ok(PairAlignment {
         reflected: !map_ab.preserves_orientation(b.shape.len()),
         cost: matching.costs[(0, 1)],
+        elastic_cost: matching
+            .elastic_costs
+            .as_ref()
+            .and_then(|c| c.get(0, 1).copied()),
         map_ab,
         map_ba,
         points_a: a.shape.points,

@@ -25,7 +25,8 @@
 //!    their annotations ([`LoadOptions`]);
 //! 2. [`prepare`] resamples every shape and computes its signal ([`AlignOptions`]);
 //! 3. [`neighbor_pairs`] picks the pairs to match (all, or a sparse graph), and [`match_pairs`]
-//!    aligns them by cyclic DTW;
+//!    aligns them by cyclic DTW (and, with [`Refine::Elastic`], refines each pair's maps on
+//!    the outlines themselves, [`refine_pair`]);
 //! 4. [`improve`] runs Algorithm 1 (3-cycle costs, the LP of Problem 2, shortest paths,
 //!    composition) to replace bad maps by compositions of good ones ([`ImproveOptions`]);
 //! 5. [`evaluate`] measures accuracy against labels and landmarks.
@@ -67,6 +68,7 @@ pub mod consistency;
 mod contour;
 mod curvature;
 pub mod dtw;
+mod elastic;
 mod error;
 mod eval;
 pub mod features;
@@ -90,6 +92,7 @@ pub use collection::MapCollection;
 pub use consistency::{improve, ImproveOptions, Improvement, Iteration, Method, StopReason};
 pub use contour::Contour;
 pub use curvature::{curvature, curvature_per_length};
+pub use elastic::{refine_pair, refine_pairs, ElasticAlignment, ElasticOptions, Refine};
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;

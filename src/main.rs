@@ -9,7 +9,7 @@ use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
 use contourmaps::{
     evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
     write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection,
-    Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    Method, Metric, Prepared, Progress, Refine, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -77,6 +77,28 @@ struct InputArgs {
     /// along its shortest path. For collections of hundreds of shapes or more.
     #[arg(long, value_name = "K")]
     neighbors: Option<usize>,
+    /// Refine each pair's DTW maps once the front end is chosen: `elastic` moves every point
+    /// to where the outlines' own shape puts it (the square-root-velocity distance after the
+    /// best rotation, in a band around the DTW path) and writes an elastic_cost column.
+    #[arg(long, value_enum, default_value_t = RefineArg::None)]
+    refine: RefineArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum RefineArg {
+    /// DTW's maps as they are.
+    None,
+    /// The elastic refinement (docs/elastic.md).
+    Elastic,
+}
+
+impl RefineArg {
+    fn refine(self) -> Refine {
+        match self {
+            RefineArg::None => Refine::None,
+            RefineArg::Elastic => Refine::Elastic,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -323,6 +345,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_refine(self.refine.refine())
     }
 
     fn run_options(&self, improve: ImproveOptions) -> Result<RunOptions> {

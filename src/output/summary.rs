@@ -93,6 +93,7 @@ pub(super) fn write_summary(
             "features": align.features.name(),
             "step_penalty": align.step_penalty,
             "reflections": align.reflections,
+            "refine": align.refine.name(),
             "neighbors": result.options.neighbors,
             "max_iterations": improve.max_iterations,
             "consistency_threshold": improve.consistency_threshold,

@@ -5,7 +5,8 @@ use crate::dtw::{align_pairs, all_pairs, PairwiseMaps};
 use crate::features::{Features, Signal, TurningSample};
 use crate::front_end::{choose, Candidate, FrontEnd};
 use crate::planar_fit::mean_warp_residual;
-use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Result};
+use crate::elastic::refine_pairs;
+use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Refine, Result};
 use nalgebra::Point2;
 
 /// The pairs (i < j) a run aligns: every pair, or, with `neighbors` K, the graph that joins each
@@ -26,7 +27,8 @@ pub fn neighbor_pairs(shapes: &[PreparedShape], neighbors: Option<usize>) -> Vec
     }
 }
 
-/// The DTW maps of a collection's aligned pairs and the front end they came from.
+/// The maps of a collection's aligned pairs (DTW's, refined under [`Refine::Elastic`]) and
+/// the front end they came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Matching {
     /// m_ij and m_ji for every aligned pair {i, j}.
@@ -36,6 +38,10 @@ pub struct Matching {
     /// The front end whose maps these are, and under [`Features::Auto`] every candidate's
     /// score.
     pub front_end: FrontEnd,
+    /// Under [`Refine::Elastic`], each aligned pair's elastic distance after the refinement
+    /// ([`crate::ElasticAlignment::cost`], the same both ways; NaN for a pair whose maps could
+    /// not be refined and were kept); `None` without refinement.
+    pub elastic_costs: Option<PairTable<f64>>,
 }
 
 /// Aligns the unordered `pairs` (i < j) of `shapes` by exact cyclic DTW, in parallel.
@@ -44,7 +50,9 @@ pub struct Matching {
 /// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
 /// (the signals computed from the shapes), each candidate's maps are scored by their mean warp
 /// residual ([`crate::front_end::warp_residual`]), the choice rule ([`crate::front_end`]) picks the one
-/// whose maps are returned, and the shapes take that front end's signals.
+/// whose maps are returned, and the shapes take that front end's signals. Under
+/// [`Refine::Elastic`] the chosen maps are then refined ([`refine_pairs`] with
+/// [`AlignOptions::elastic`]): the front end is chosen on the DTW maps.
 ///
 /// # Errors
 /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`];
@@ -52,7 +60,8 @@ pub struct Matching {
 ///
 /// # Complexity
 /// One cyclic alignment per pair and candidate ([`crate::dtw::align_cyclic`]), plus
-/// O(pairs · N) for the scores. The result does not depend on the number of threads.
+/// O(pairs · N) for the scores, plus one [`crate::refine_pair`] per pair under
+/// [`Refine::Elastic`]. The result does not depend on the number of threads.
 pub fn match_pairs(
     shapes: &mut [PreparedShape],
     pairs: &[(usize, usize)],
@@ -85,6 +94,7 @@ pub fn match_pairs(
                 features: options.features,
                 candidates: Vec::new(),
             },
+            elastic_costs: None,
         }
     } else {
         let points: Vec<&[Point2<f64>]> =
@@ -116,10 +126,35 @@ pub fn match_pairs(
                 features: chosen,
                 candidates: scores,
             },
+            elastic_costs: None,
         }
     };
     progress.finish();
-    Ok(matching)
+    Ok(match options.refine {
+        Refine::None => matching,
+        Refine::Elastic => refine(shapes, matching, options, progress),
+    })
+}
+
+/// The elastic refinement of a matching's maps.
+fn refine(
+    shapes: &[PreparedShape],
+    matching: Matching,
+    options: &AlignOptions,
+    progress: &dyn Progress,
+) -> Matching {
+    let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
+    progress.start(
+        &format!("elastic refinement ({} pairs)", matching.maps.len() / 2),
+        (matching.maps.len() / 2) as u64,
+    );
+    let (maps, costs) = refine_pairs(&points, &matching.maps, &options.elastic, progress);
+    progress.finish();
+    Matching {
+        maps,
+        elastic_costs: Some(costs),
+        ..matching
+    }
 }
 
 /// Pairwise DTW of one kind of signal (every shape's must be of the same kind).

@@ -106,7 +106,8 @@ impl RunOptions {
 pub struct Timings {
     /// Resampling and curvature.
     pub prepare: f64,
-    /// Pairwise cyclic DTW.
+    /// The matching stage: pairwise cyclic DTW, the front-end choice and any
+    /// [`crate::AlignOptions::refine`].
     pub dtw: f64,
     /// Algorithm 1.
     pub optimize: f64,
@@ -127,6 +128,9 @@ pub struct RunResult {
     pub initial: MapCollection,
     /// Each input map's own alignment cost, when known (the DTW cost).
     pub alignment_costs: Option<PairTable<f64>>,
+    /// Each aligned pair's elastic distance when the maps were refined
+    /// ([`Matching::elastic_costs`]).
+    pub elastic_costs: Option<PairTable<f64>>,
     /// Algorithm 1's result.
     pub improvement: Improvement,
     /// For a sparse map graph, every pair's final map
@@ -193,6 +197,7 @@ pub fn run(
     result.timings.prepare = prepare_seconds;
     result.timings.dtw = dtw_seconds;
     result.front_end = Some(matching.front_end);
+    result.elastic_costs = matching.elastic_costs;
     Ok(result)
 }
 
@@ -288,6 +293,7 @@ pub fn run_on_maps(
         metrics,
         initial,
         alignment_costs,
+        elastic_costs: None,
         improvement,
         completed,
         accuracy,
@@ -337,6 +343,7 @@ pub fn compare(
                 progress,
             )?;
             result.front_end = Some(matching.front_end.clone());
+            result.elastic_costs = matching.elastic_costs.clone();
             Ok(Comparison {
                 method,
                 result,
