@@ -19,8 +19,8 @@
 use contourmaps::consistency::consensus::disagreements;
 use contourmaps::render::{category, cumulative, LineChart, Series};
 use contourmaps::{
-    load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions, LoadOptions, Method,
-    NoProgress, RunOptions, RunResult,
+    load_collection, run, Accuracy, AlignOptions, ElasticOptions, Features, ImproveOptions,
+    LoadOptions, Method, NoProgress, Refine, RunOptions, RunResult,
 };
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -68,7 +68,23 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         ),
         (
             "auto + step penalty 2",
-            with(align(Features::Auto, 2.0), plain),
+            with(align(Features::Auto, 2.0), plain.clone()),
+        ),
+        (
+            "auto + step penalty 2 + elastic",
+            with(
+                align(Features::Auto, 2.0).with_refine(Refine::Elastic),
+                plain.clone(),
+            ),
+        ),
+        (
+            "auto + step penalty 2 + elastic, every pair",
+            with(
+                align(Features::Auto, 2.0)
+                    .with_refine(Refine::Elastic)
+                    .with_elastic(ElasticOptions::default().with_warp_check(false)),
+                plain,
+            ),
         ),
     ]
 }
@@ -259,13 +275,17 @@ fn wrong_part(values: &[f64], limit: f64) -> f64 {
 
 /// The mean error of the right maps (error < `limit`) alone.
 fn right_mean(values: &[f64], limit: f64) -> f64 {
-    mean(
-        &values
-            .iter()
-            .copied()
-            .filter(|&e| e < limit)
-            .collect::<Vec<_>>(),
-    )
+    mean(&right(values, limit))
+}
+
+/// The right maps' errors (error < `limit`).
+fn right(values: &[f64], limit: f64) -> Vec<f64> {
+    values.iter().copied().filter(|&e| e < limit).collect()
+}
+
+/// The median error of the right maps (error < `limit`) alone.
+fn right_median(values: &[f64], limit: f64) -> f64 {
+    median(&right(values, limit))
 }
 
 fn main() {
@@ -311,7 +331,8 @@ fn main() {
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,wrong_part_initial,wrong_part_final,right_mean_initial,\
          right_mean_final,label_error_initial,label_error_final,consistency_initial,\
-         consistency_final,seconds,front_end\n",
+         consistency_final,seconds,front_end,error_median_initial,error_median_final,\
+         right_median_initial,right_median_final\n",
     );
     let mut analysis_csv = String::from(
         "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
@@ -386,7 +407,7 @@ fn main() {
             }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
@@ -401,7 +422,11 @@ fn main() {
                 row.consistency.0,
                 row.consistency.1,
                 row.seconds,
-                result.front_end.as_ref().map_or("", |f| f.features.name())
+                result.front_end.as_ref().map_or("", |f| f.features.name()),
+                median(&row.errors_initial),
+                median(&row.errors_final),
+                right_median(&row.errors_initial, 0.05),
+                right_median(&row.errors_final, 0.05),
             );
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);
@@ -431,6 +456,27 @@ fn main() {
             m(&|r| mean(&r.labels_final)),
             rows.len(),
             m(&|r| r.seconds),
+        );
+    }
+    println!();
+    println!("Every map of the collections pooled (initial maps → final maps):");
+    println!();
+    println!("| configuration | maps | all maps, mean | all maps, median | maps < 0.05 | right maps (< 0.05), mean | right maps, median |");
+    println!("|---|---|---|---|---|---|---|");
+    for ((config, _), (initial, last)) in configs.iter().zip(&pooled) {
+        println!(
+            "| {config} | {} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.4} → {:.4} | {:.4} → {:.4} |",
+            last.len(),
+            mean(initial),
+            mean(last),
+            median(initial),
+            median(last),
+            100.0 * below(initial, 0.05),
+            100.0 * below(last, 0.05),
+            right_mean(initial, 0.05),
+            right_mean(last, 0.05),
+            right_median(initial, 0.05),
+            right_median(last, 0.05),
         );
     }
     // Curves are cut at the top of the axes (the chart does not clip), and the noise-floor

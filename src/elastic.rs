@@ -70,6 +70,7 @@
 //! DTW's O(N · M · log M) (figures in `benches/elastic.rs` and docs/elastic.md). The result
 //! depends only on the pair, not on the thread count of [`refine_pairs`].
 
+use crate::planar_fit::WarpBases;
 use crate::{ContourMap, Error, MapCollection, PairTable, Progress, Result};
 use nalgebra::{Point2, Vector2};
 use rayon::prelude::*;
@@ -125,6 +126,25 @@ pub struct ElasticOptions {
     ///
     /// Default value: 2.
     pub alternations: usize,
+    /// Keep a pair's refined maps only where a smooth warp of the plane explains them at
+    /// least as well as the DTW maps: their summed [`crate::front_end::warp_residual`] (both
+    /// directions) is at most the DTW maps'; the pair keeps its DTW maps otherwise
+    /// ([`refine_pairs`]). On outlines bent by a warp the elastic optimum, after one global
+    /// rotation, can slide along smooth bends, and the residual tells those pairs; it keeps
+    /// 85–95% of the refinements on the tuning families (docs/elastic.md). False keeps every
+    /// refinement.
+    ///
+    /// Default value: true.
+    pub warp_check: bool,
+    /// EXPERIMENT: σ of the rotation field, as a fraction of the source's points (0: one
+    /// rotation).
+    ///
+    /// Default value: 0.
+    pub field_sigma: f64,
+    /// EXPERIMENT: the field's largest departure from the global rotation, in radians.
+    ///
+    /// Default value: 0.
+    pub field_limit: f64,
 }
 
 impl Default for ElasticOptions {
@@ -132,6 +152,9 @@ impl Default for ElasticOptions {
         ElasticOptions {
             band: DEFAULT_BAND,
             alternations: DEFAULT_ALTERNATIONS,
+            warp_check: true,
+            field_sigma: 0.0,
+            field_limit: 0.0,
         }
     }
 }
@@ -146,6 +169,19 @@ impl ElasticOptions {
     /// Sets [`ElasticOptions::alternations`].
     pub fn with_alternations(mut self, value: usize) -> Self {
         self.alternations = value;
+        self
+    }
+
+    /// EXPERIMENT: sets the rotation field.
+    pub fn with_field(mut self, sigma: f64, limit: f64) -> Self {
+        self.field_sigma = sigma;
+        self.field_limit = limit;
+        self
+    }
+
+    /// Sets [`ElasticOptions::warp_check`].
+    pub fn with_warp_check(mut self, value: bool) -> Self {
+        self.warp_check = value;
         self
     }
 
@@ -460,6 +496,7 @@ fn best_path(
     band: &Band,
     (row, column): (usize, i64),
     angle: f64,
+    local: Option<&[f64]>,
     scratch: &mut Scratch,
 ) -> Option<Pass> {
     let (n, m) = (ea.len(), eb.len());
@@ -507,6 +544,7 @@ fn best_path(
     for k in 0..n {
         gram_start.push(gram.len());
         let e = ea[(row + k) % n];
+        let e = local.map_or(e, |d| rotate(e, -d[(row + k) % n]));
         let from = (lo[k] - pad - first) as usize;
         let to = (hi[k] + pad - 1 - first) as usize;
         gram.extend(columns[from..=to].iter().map(|c| e.dot(c)));
@@ -605,6 +643,46 @@ fn path_terms(pass: &Pass) -> impl Iterator<Item = (i64, i64, f64)> + '_ {
     })
 }
 
+/// EXPERIMENT: each edge of `a`'s departure from the global rotation `angle`: the Procrustes
+/// angle of the path's edge pairs near it (a circular Gaussian of σ = field_sigma · N edges),
+/// clamped to ±field_limit.
+fn rotation_field(
+    ea: &[Vector2<f64>],
+    eb: &[Vector2<f64>],
+    pass: &Pass,
+    angle: f64,
+    options: &ElasticOptions,
+) -> Vec<f64> {
+    let n = ea.len();
+    let (mut c, mut s) = (vec![0.0; n], vec![0.0; n]);
+    for (i, j, w) in path_terms(pass) {
+        let (x, y) = (edge(ea, i), edge(eb, j));
+        let k = i.rem_euclid(n as i64) as usize;
+        c[k] += w * x.dot(&y);
+        s[k] += w * (x.y * y.x - x.x * y.y);
+    }
+    let sigma = (options.field_sigma * n as f64).max(0.5);
+    let reach = ((3.0 * sigma).ceil() as usize).min(n / 2);
+    let kernel: Vec<f64> = (0..=reach)
+        .map(|d| (-(d as f64).powi(2) / (2.0 * sigma * sigma)).exp())
+        .collect();
+    (0..n)
+        .map(|k| {
+            let (mut cs, mut ss) = (0.0, 0.0);
+            for d in -(reach as i64)..=reach as i64 {
+                let at = (k as i64 + d).rem_euclid(n as i64) as usize;
+                let w = kernel[d.unsigned_abs() as usize];
+                cs += w * c[at];
+                ss += w * s[at];
+            }
+            let theta = ss.atan2(cs) - angle;
+            let theta = (theta + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            theta.clamp(-options.field_limit, options.field_limit)
+        })
+        .collect()
+}
+
 /// Refines one pair's DTW maps elastically (see the [module documentation](self)).
 ///
 /// # Arguments
@@ -688,13 +766,17 @@ fn refine_with(
         procrustes((0..n).map(|i| (a[i].coords - ca, b[forward[i] as usize].coords - cb, 1.0)));
     let mut pin = (0usize, forward[0] as i64);
     let mut result: Option<(Pass, f64)> = None;
+    let mut local: Option<Vec<f64>> = None;
     for pass_number in 0..options.alternations.max(1) {
-        let Some(pass) = best_path(&ea, &eb, &band, pin, angle, scratch) else {
+        let Some(pass) = best_path(&ea, &eb, &band, pin, angle, local.as_deref(), scratch) else {
             break;
         };
         let (next_angle, score) =
             procrustes(path_terms(&pass).map(|(i, j, w)| (edge(&ea, i), edge(&eb, j), w)));
         angle = next_angle;
+        if options.field_sigma > 0.0 {
+            local = Some(rotation_field(&ea, &eb, &pass, angle, options));
+        }
         // The next pin: the first vertex at or after the next target row, cyclically.
         let target = if pass_number % 2 == 0 { n / 2 } else { 0 };
         let &(k, c) = pass
@@ -730,28 +812,51 @@ fn refine_with(
     })
 }
 
+/// The elastic refinement of a collection's maps ([`refine_pairs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// The maps: each pair's refined maps where they were kept, its input maps elsewhere.
+    pub maps: MapCollection,
+    /// Each aligned pair's elastic distance after the refinement
+    /// ([`ElasticAlignment::cost`]), the same both ways, whether or not its refined maps were
+    /// kept; NaN for a pair whose maps could not be refined.
+    pub costs: PairTable<f64>,
+    /// Whether each aligned pair's maps are the refined ones (false where
+    /// [`ElasticOptions::warp_check`] kept the input maps, or the maps could not be refined).
+    pub refined: PairTable<bool>,
+}
+
+impl Refinement {
+    /// How many unordered pairs kept their refined maps.
+    pub fn refined_pairs(&self) -> usize {
+        self.refined.values().filter(|&&r| r).count() / 2
+    }
+}
+
 /// [`refine_pair`] on every aligned pair of `maps`, in parallel: each unordered pair {i, j},
 /// i < j, is refined once from m_ij and m_ji (against the mirror image where the maps reverse
 /// orientation, which only [`crate::AlignOptions::reflections`] allows) and both maps come
-/// from its path. A pair whose maps cannot be refined keeps them (its elastic cost is NaN).
-/// `progress` advances by one per unordered pair.
-///
-/// # Returns
-/// The refined maps, and each aligned pair's [`ElasticAlignment::cost`], the same both ways.
+/// from its path. Under [`ElasticOptions::warp_check`] a pair keeps its refined maps only
+/// where their summed warp residual is at most that of its input maps; a pair whose maps
+/// cannot be refined keeps them too. `points[i]` are shape i's points; `progress` advances by
+/// one per unordered pair.
 ///
 /// # Complexity
-/// One [`refine_pair`] per unordered pair; the result does not depend on the thread count.
+/// One [`refine_pair`] per unordered pair, plus four warp residuals (O(N) each, the shapes'
+/// bases of warps computed once) under the check. The result does not depend on the thread
+/// count.
 pub fn refine_pairs(
     points: &[&[Point2<f64>]],
     maps: &MapCollection,
     options: &ElasticOptions,
     progress: &dyn Progress,
-) -> (MapCollection, PairTable<f64>) {
+) -> Refinement {
     let pairs: Vec<(usize, usize)> = maps
         .pairs()
         .filter(|&(i, j)| i < j && maps.get(j, i).is_some())
         .collect();
-    let refined: Vec<Option<(f64, ContourMap, ContourMap)>> = pairs
+    let bases = options.warp_check.then(|| WarpBases::of(points));
+    let refined: Vec<Option<(f64, Option<(ContourMap, ContourMap)>)>> = pairs
         .par_iter()
         .map_init(Scratch::default, |scratch, &(i, j)| {
             let forward = maps.get(i, j).expect("listed pairs have maps");
@@ -762,7 +867,13 @@ pub fn refine_pairs(
             )
             .map(|alignment| {
                 let (ab, ba) = alignment.maps();
-                (alignment.cost, ab, ba)
+                let keep = bases.as_ref().is_none_or(|bases| {
+                    let residual = |ab: &ContourMap, ba: &ContourMap| {
+                        bases.residual(i, j, ab) + bases.residual(j, i, ba)
+                    };
+                    residual(&ab, &ba) <= residual(forward, backward)
+                });
+                (alignment.cost, keep.then_some((ab, ba)))
             });
             progress.advance(1);
             result
@@ -770,19 +881,24 @@ pub fn refine_pairs(
         .collect();
     let mut out = maps.clone();
     let mut costs = PairTable::new(maps.shape_count());
+    let mut kept = PairTable::new(maps.shape_count());
     for (&(i, j), result) in pairs.iter().zip(refined) {
-        let cost = match result {
-            Some((cost, ab, ba)) => {
-                out.insert(i, j, ab).expect("refined maps fit");
-                out.insert(j, i, ba).expect("refined maps fit");
-                cost
-            }
-            None => f64::NAN,
-        };
-        costs.insert(i, j, cost);
-        costs.insert(j, i, cost);
+        let (cost, maps) = result.unwrap_or((f64::NAN, None));
+        let used = maps.is_some();
+        if let Some((ab, ba)) = maps {
+            out.insert(i, j, ab).expect("refined maps fit");
+            out.insert(j, i, ba).expect("refined maps fit");
+        }
+        for (s, t) in [(i, j), (j, i)] {
+            costs.insert(s, t, cost);
+            kept.insert(s, t, used);
+        }
     }
-    (out, costs)
+    Refinement {
+        maps: out,
+        costs,
+        refined: kept,
+    }
 }
 
 #[cfg(test)]
@@ -913,7 +1029,8 @@ mod tests {
             let mut score = |at: (usize, i64), step: &Step| step_score(&ea, &eb, at, step, angle);
             let brute = search((0, pin), (n, pin + n as i64), &band, &mut score);
             let pass =
-                best_path(&ea, &eb, &band, (0, pin), angle, &mut Scratch::default()).unwrap();
+                best_path(&ea, &eb, &band, (0, pin), angle, None, &mut Scratch::default())
+                    .unwrap();
             let dp: f64 = pass
                 .vertices
                 .windows(2)

@@ -92,7 +92,9 @@ pub use collection::MapCollection;
 pub use consistency::{improve, ImproveOptions, Improvement, Iteration, Method, StopReason};
 pub use contour::Contour;
 pub use curvature::{curvature, curvature_per_length};
-pub use elastic::{refine_pair, refine_pairs, ElasticAlignment, ElasticOptions, Refine};
+pub use elastic::{
+    refine_pair, refine_pairs, ElasticAlignment, ElasticOptions, Refine, Refinement,
+};
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;

@@ -49,20 +49,39 @@ pub fn warp_residual(source: &[Point2<f64>], target: &[Point2<f64>], map: &Conto
 /// in parallel and summed in a fixed order, so the result does not depend on the number of
 /// threads.
 pub fn mean_warp_residual(points: &[&[Point2<f64>]], maps: &MapCollection) -> f64 {
-    let bases: Vec<WarpBasis> = points.par_iter().map(|p| WarpBasis::of(p)).collect();
-    let radii: Vec<f64> = points.iter().map(|p| rms_radius(p)).collect();
+    let bases = WarpBases::of(points);
     let pairs: Vec<(usize, usize)> = maps.pairs().collect();
     let residuals: Vec<f64> = pairs
         .par_iter()
-        .map(|&(i, j)| {
-            let map = maps.get(i, j).expect("a listed pair has a map");
-            bases[i].residual(points[j], radii[j], map)
-        })
+        .map(|&(i, j)| bases.residual(i, j, maps.get(i, j).expect("a listed pair has a map")))
         .collect();
     if residuals.is_empty() {
         1.0
     } else {
         residuals.iter().sum::<f64>() / residuals.len() as f64
+    }
+}
+
+/// Every shape's basis of warps, computed once (in parallel) for all the maps between them.
+pub(crate) struct WarpBases<'a> {
+    points: &'a [&'a [Point2<f64>]],
+    bases: Vec<WarpBasis>,
+    radii: Vec<f64>,
+}
+
+impl<'a> WarpBases<'a> {
+    /// The bases of the shapes whose points are `points[i]`.
+    pub(crate) fn of(points: &'a [&'a [Point2<f64>]]) -> Self {
+        WarpBases {
+            points,
+            bases: points.par_iter().map(|p| WarpBasis::of(p)).collect(),
+            radii: points.iter().map(|p| rms_radius(p)).collect(),
+        }
+    }
+
+    /// [`warp_residual`] of `map` from shape `i` to shape `j`.
+    pub(crate) fn residual(&self, i: usize, j: usize, map: &ContourMap) -> f64 {
+        self.bases[i].residual(self.points[j], self.radii[j], map)
     }
 }
 

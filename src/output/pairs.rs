@@ -6,8 +6,8 @@ use crate::eval::Accuracy;
 use crate::pipeline::{Matching, PreparedShape, RunResult};
 use crate::{Error, MapCollection, PairTable, Result};
 
-/// `pairs.csv` of a run: `source,target,dtw_cost,lp_cost,path`, then `elastic_cost` when the
-/// maps were refined ([`crate::Refine::Elastic`]) and, with truth, the label and landmark
+/// `pairs.csv` of a run: `source,target,dtw_cost,lp_cost,path`, then `elastic_cost,refined`
+/// when the maps were refined ([`crate::Refine::Elastic`]) and, with truth, the label and landmark
 /// errors of the initial and final maps. With a sparse map graph, pairs outside it have no
 /// DTW map and no LP variable: their cost cells are empty, and their path is the
 /// completion's.
@@ -18,9 +18,9 @@ pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Stagin
     let first_lp = &result.improvement.iterations[0].lp;
     let paths = result.improvement.expanded_paths();
     let mut header = vec!["source", "target", "dtw_cost", "lp_cost", "path"];
-    let elastic = result.elastic_costs.as_ref();
+    let elastic = result.elastic_costs.as_ref().zip(result.refined.as_ref());
     if elastic.is_some() {
-        header.push("elastic_cost");
+        header.extend(["elastic_cost", "refined"]);
     }
     if truth {
         header.extend([
@@ -49,8 +49,9 @@ pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Stagin
             opt(Some(first_lp.cost(i, j)).filter(|_| in_graph)),
             path.join(">"),
         ];
-        if let Some(costs) = elastic {
+        if let Some((costs, refined)) = elastic {
             row.push(finite(costs.get(i, j).copied().filter(|_| in_graph)));
+            row.push(flag(refined.get(i, j).copied().filter(|_| in_graph)));
         }
         if truth {
             let (a, b) = (first.get(i, j), last.get(i, j));
@@ -67,7 +68,7 @@ pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Stagin
 }
 
 /// Writes the files of `contourmaps maps`: points, the initial maps, and `pairs.csv` with
-/// `source,target,dtw_cost` (and `elastic_cost` when the maps were refined).
+/// `source,target,dtw_cost` (and `elastic_cost,refined` when the maps were refined).
 ///
 /// # Errors
 /// [`Error::Io`] when a file cannot be written.
@@ -79,21 +80,22 @@ pub fn write_matching(
     let names: Vec<String> = shapes.iter().map(|s| s.name.clone()).collect();
     write_points(shapes, staging)?;
     write_maps(&matching.maps, &names, "initial", staging)?;
-    let elastic = matching.elastic_costs.as_ref();
+    let elastic = matching.elastic_costs.as_ref().zip(matching.refined.as_ref());
     let rows = matching.maps.pairs().map(|(i, j)| {
         let mut row = vec![
             names[i].clone(),
             names[j].clone(),
             matching.costs[(i, j)].to_string(),
         ];
-        if let Some(costs) = elastic {
+        if let Some((costs, refined)) = elastic {
             row.push(finite(costs.get(i, j).copied()));
+            row.push(flag(refined.get(i, j).copied()));
         }
         row
     });
     let mut header = vec!["source", "target", "dtw_cost"];
     if elastic.is_some() {
-        header.push("elastic_cost");
+        header.extend(["elastic_cost", "refined"]);
     }
     staging.write("pairs.csv", &csv_bytes(&header, rows)?)
 }
@@ -102,6 +104,11 @@ pub fn write_matching(
 /// not be refined).
 fn finite(value: Option<f64>) -> String {
     opt(value.filter(|v| v.is_finite()))
+}
+
+/// A yes/no cell, `true` or `false`; empty when absent.
+fn flag(value: Option<bool>) -> String {
+    value.map(|v| v.to_string()).unwrap_or_default()
 }
 
 /// Writes `pairs.csv` (`source,target,label_error,landmark_error`) and `summary.json` for

@@ -37,6 +37,9 @@ struct Summary<'a> {
     /// Ordered pairs whose final map is in `maps/final.*`: every pair, except for a sparse
     /// graph past the completion limit.
     final_maps: usize,
+    /// Under `--refine elastic`, the unordered pairs whose maps are the refined ones.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refined_pairs: Option<usize>,
     consistency: Before<f64>,
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
@@ -82,6 +85,10 @@ pub(super) fn write_summary(
         lp_solves: improvement.iterations.len(),
         matched_pairs: result.initial.len() / 2,
         final_maps: result.final_maps().len(),
+        refined_pairs: result
+            .refined
+            .as_ref()
+            .map(|r| r.values().filter(|&&r| r).count() / 2),
         consistency: Before {
             initial: improvement.iterations[0].consistency,
             last: improvement.iterations.last().expect("one row").consistency,

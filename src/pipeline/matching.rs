@@ -42,6 +42,9 @@ pub struct Matching {
     /// ([`crate::ElasticAlignment::cost`], the same both ways; NaN for a pair whose maps could
     /// not be refined and were kept); `None` without refinement.
     pub elastic_costs: Option<PairTable<f64>>,
+    /// Under [`Refine::Elastic`], whether each aligned pair's maps are the refined ones
+    /// ([`crate::Refinement::refined`]); `None` without refinement.
+    pub refined: Option<PairTable<bool>>,
 }
 
 /// Aligns the unordered `pairs` (i < j) of `shapes` by exact cyclic DTW, in parallel.
@@ -95,6 +98,7 @@ pub fn match_pairs(
                 candidates: Vec::new(),
             },
             elastic_costs: None,
+            refined: None,
         }
     } else {
         let points: Vec<&[Point2<f64>]> =
@@ -127,6 +131,7 @@ pub fn match_pairs(
                 candidates: scores,
             },
             elastic_costs: None,
+            refined: None,
         }
     };
     progress.finish();
@@ -148,11 +153,12 @@ fn refine(
         &format!("elastic refinement ({} pairs)", matching.maps.len() / 2),
         (matching.maps.len() / 2) as u64,
     );
-    let (maps, costs) = refine_pairs(&points, &matching.maps, &options.elastic, progress);
+    let refinement = refine_pairs(&points, &matching.maps, &options.elastic, progress);
     progress.finish();
     Matching {
-        maps,
-        elastic_costs: Some(costs),
+        maps: refinement.maps,
+        elastic_costs: Some(refinement.costs),
+        refined: Some(refinement.refined),
         ..matching
     }
 }

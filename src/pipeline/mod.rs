@@ -131,6 +131,9 @@ pub struct RunResult {
     /// Each aligned pair's elastic distance when the maps were refined
     /// ([`Matching::elastic_costs`]).
     pub elastic_costs: Option<PairTable<f64>>,
+    /// Whether each aligned pair's maps are its refined ones, when the maps were refined
+    /// ([`Matching::refined`]).
+    pub refined: Option<PairTable<bool>>,
     /// Algorithm 1's result.
     pub improvement: Improvement,
     /// For a sparse map graph, every pair's final map
@@ -198,6 +201,7 @@ pub fn run(
     result.timings.dtw = dtw_seconds;
     result.front_end = Some(matching.front_end);
     result.elastic_costs = matching.elastic_costs;
+    result.refined = matching.refined;
     Ok(result)
 }
 
@@ -294,6 +298,7 @@ pub fn run_on_maps(
         initial,
         alignment_costs,
         elastic_costs: None,
+        refined: None,
         improvement,
         completed,
         accuracy,
@@ -344,6 +349,7 @@ pub fn compare(
             )?;
             result.front_end = Some(matching.front_end.clone());
             result.elastic_costs = matching.elastic_costs.clone();
+            result.refined = matching.refined.clone();
             Ok(Comparison {
                 method,
                 result,
