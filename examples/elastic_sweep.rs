@@ -99,8 +99,10 @@ fn keep_by_pair(
         pairs += 1;
         if residual(refined) <= residual(plain) {
             kept += 1;
-            out.insert(i, j, refined.get(i, j).unwrap().clone()).unwrap();
-            out.insert(j, i, refined.get(j, i).unwrap().clone()).unwrap();
+            out.insert(i, j, refined.get(i, j).unwrap().clone())
+                .unwrap();
+            out.insert(j, i, refined.get(j, i).unwrap().clone())
+                .unwrap();
         }
     }
     (out, kept, pairs)
@@ -129,7 +131,12 @@ fn main() {
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
-            "--points" => points = args.next().and_then(|v| v.parse().ok()).expect("--points N"),
+            "--points" => {
+                points = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--points N")
+            }
             "--bands" => {
                 bands = args
                     .next()
@@ -209,8 +216,14 @@ fn main() {
         };
         let consistency = |maps: &MapCollection| mean_cost(&triangle_costs(maps, &metrics));
         let optimize = |maps: &MapCollection| {
-            improve(maps, &metrics, None, &ImproveOptions::default(), &NoProgress)
-                .expect("Algorithm 1 runs")
+            improve(
+                maps,
+                &metrics,
+                None,
+                &ImproveOptions::default(),
+                &NoProgress,
+            )
+            .expect("Algorithm 1 runs")
         };
         let dtw = &matching.maps;
         let base = optimize(dtw);
@@ -339,7 +352,10 @@ fn main() {
         }
         eprintln!("{name} done");
     }
-    println!("{} collections, {maps_total} maps, {points} points", folders.len());
+    println!(
+        "{} collections, {maps_total} maps, {points} points",
+        folders.len()
+    );
     println!();
     println!("| variant | all maps, mean | right maps, share | right maps, mean | right maps, median | C_γ final (collection mean) | seconds |");
     println!("|---|---|---|---|---|---|---|");

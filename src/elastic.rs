@@ -833,6 +833,10 @@ impl Refinement {
     }
 }
 
+/// One unordered pair's refinement: its elastic cost and, where the pair keeps them, its
+/// refined maps both ways.
+type RefinedPair = (f64, Option<(ContourMap, ContourMap)>);
+
 /// [`refine_pair`] on every aligned pair of `maps`, in parallel: each unordered pair {i, j},
 /// i < j, is refined once from m_ij and m_ji (against the mirror image where the maps reverse
 /// orientation, which only [`crate::AlignOptions::reflections`] allows) and both maps come
@@ -856,7 +860,7 @@ pub fn refine_pairs(
         .filter(|&(i, j)| i < j && maps.get(j, i).is_some())
         .collect();
     let bases = options.warp_check.then(|| WarpBases::of(points));
-    let refined: Vec<Option<(f64, Option<(ContourMap, ContourMap)>)>> = pairs
+    let refined: Vec<Option<RefinedPair>> = pairs
         .par_iter()
         .map_init(Scratch::default, |scratch, &(i, j)| {
             let forward = maps.get(i, j).expect("listed pairs have maps");
@@ -1028,9 +1032,16 @@ mod tests {
         for pin in [0i64, 1, -2] {
             let mut score = |at: (usize, i64), step: &Step| step_score(&ea, &eb, at, step, angle);
             let brute = search((0, pin), (n, pin + n as i64), &band, &mut score);
-            let pass =
-                best_path(&ea, &eb, &band, (0, pin), angle, None, &mut Scratch::default())
-                    .unwrap();
+            let pass = best_path(
+                &ea,
+                &eb,
+                &band,
+                (0, pin),
+                angle,
+                None,
+                &mut Scratch::default(),
+            )
+            .unwrap();
             let dp: f64 = pass
                 .vertices
                 .windows(2)

@@ -98,7 +98,7 @@ pub use elastic::{
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
-pub use interop::{read_maps, read_points_folder};
+pub use interop::{check_improvable, read_maps, read_points_folder};
 pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
 pub use map::ContourMap;
 pub use metric::Metric;
@@ -111,3 +111,8 @@ pub use pipeline::{
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
+
+/// The README's Rust example, compiled and run as a doctest so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

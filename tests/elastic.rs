@@ -342,7 +342,11 @@ fn reflections_are_refined_against_the_mirror_image() {
         assert_eq!(step, 1);
     }
     // Another horse's mirror image is matched reversed too, and refined (moved).
-    assert!(costs[(0, 2)] > 0.0 && costs[(0, 2)] < 1.0, "{}", costs[(0, 2)]);
+    assert!(
+        costs[(0, 2)] > 0.0 && costs[(0, 2)] < 1.0,
+        "{}",
+        costs[(0, 2)]
+    );
     let dtw_ac = dtw.maps.get(0, 2).unwrap();
     let ac = maps.get(0, 2).unwrap();
     assert_ne!(ac, dtw_ac);
@@ -391,9 +395,8 @@ fn same_result_on_one_or_several_threads() {
     let (one, three) = (run(1), run(3));
     assert_eq!(one.maps, three.maps);
     assert_eq!(one.refined, three.refined);
-    let bits = |costs: &PairTable<f64>| -> Vec<u64> {
-        costs.values().map(|c| c.to_bits()).collect()
-    };
+    let bits =
+        |costs: &PairTable<f64>| -> Vec<u64> { costs.values().map(|c| c.to_bits()).collect() };
     assert_eq!(bits(&one.costs), bits(&three.costs));
     assert!(one.maps.is_complete());
     assert_eq!(one.costs.len(), 30);
@@ -479,7 +482,10 @@ fn refine_elastic_on_the_command_line_writes_elastic_costs() {
     );
     let (maps_header, maps_row) = header(&maps.join("pairs.csv"));
     assert_eq!(maps_header, "source,target,dtw_cost,elastic_cost,refined");
-    assert!(run_header.contains(",elastic_cost,refined,"), "{run_header}");
+    assert!(
+        run_header.contains(",elastic_cost,refined,"),
+        "{run_header}"
+    );
     // The same maps and the same elastic cost either way.
     let cost =
         |row: &str, column: usize| row.split(',').nth(column).unwrap().parse::<f64>().unwrap();
@@ -572,8 +578,14 @@ fn match_pairs_refines_after_the_front_end_choice() {
 #[test]
 fn elastic_options_are_checked() {
     for (options, name) in [
-        (ElasticOptions::default().with_band(0.6), "ElasticOptions::band"),
-        (ElasticOptions::default().with_band(f64::NAN), "ElasticOptions::band"),
+        (
+            ElasticOptions::default().with_band(0.6),
+            "ElasticOptions::band",
+        ),
+        (
+            ElasticOptions::default().with_band(f64::NAN),
+            "ElasticOptions::band",
+        ),
         (
             ElasticOptions::default().with_alternations(0),
             "ElasticOptions::alternations",

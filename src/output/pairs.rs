@@ -80,7 +80,10 @@ pub fn write_matching(
     let names: Vec<String> = shapes.iter().map(|s| s.name.clone()).collect();
     write_points(shapes, staging)?;
     write_maps(&matching.maps, &names, "initial", staging)?;
-    let elastic = matching.elastic_costs.as_ref().zip(matching.refined.as_ref());
+    let elastic = matching
+        .elastic_costs
+        .as_ref()
+        .zip(matching.refined.as_ref());
     let rows = matching.maps.pairs().map(|(i, j)| {
         let mut row = vec![
             names[i].clone(),

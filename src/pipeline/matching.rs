@@ -2,10 +2,10 @@
 
 use super::PreparedShape;
 use crate::dtw::{align_pairs, all_pairs, PairwiseMaps};
+use crate::elastic::refine_pairs;
 use crate::features::{Features, Signal, TurningSample};
 use crate::front_end::{choose, Candidate, FrontEnd};
 use crate::planar_fit::mean_warp_residual;
-use crate::elastic::refine_pairs;
 use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Refine, Result};
 use nalgebra::Point2;
 
