@@ -78,7 +78,7 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
             ),
         ),
         (
-            "auto + step penalty 2 + elastic, every pair",
+            "auto + step penalty 2 + elastic without warp check",
             with(
                 align(Features::Auto, 2.0)
                     .with_refine(Refine::Elastic)
