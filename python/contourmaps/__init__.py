@@ -201,13 +201,14 @@ def _landmarks(values: Any, names: List[str]) -> List[Any]:
 
 
 def _align_args(points: Any, smoothing: Any, features: Any, step_penalty: Any,
-                reflections: Any) -> Dict[str, Any]:
+                reflections: Any, refine: Any = "none") -> Dict[str, Any]:
     return {
         "points": _count(points, "points"),
         "smoothing": _number(smoothing, "smoothing"),
         "features": _choice(features, "features"),
         "step_penalty": _number(step_penalty, "step_penalty"),
         "reflections": bool(reflections),
+        "refine": _choice(refine, "refine"),
     }
 
 
@@ -329,9 +330,12 @@ class Alignment:
         reflected: True when the maps reverse orientation (only with ``reflections=True``).
         features: the front end the maps came from (under ``"auto"``, the one chosen for
             this pair).
+        elastic_cost: under ``refine="elastic"``, the pair's elastic distance after the
+            refinement (NaN when the maps could not be refined); None otherwise.
     """
 
-    __slots__ = ("map_ab", "map_ba", "cost", "points_a", "points_b", "reflected", "features")
+    __slots__ = ("map_ab", "map_ba", "cost", "points_a", "points_b", "reflected", "features",
+                 "elastic_cost")
 
     def __init__(self, fields: Mapping[str, Any]) -> None:
         for name in self.__slots__:
@@ -343,7 +347,7 @@ class Alignment:
 
 
 def align(a: Any, b: Any, points: int = 256, features: str = "auto", step_penalty: float = 2.0,
-          reflections: bool = False, *, smoothing: float = 0.01,
+          reflections: bool = False, *, smoothing: float = 0.01, refine: str = "none",
           threads: Optional[int] = None) -> Alignment:
     """Align two outlines: resample both, describe them by curvature, match by cyclic DTW.
 
@@ -365,17 +369,20 @@ def align(a: Any, b: Any, points: int = 256, features: str = "auto", step_penalt
             paper's plain DTW).
         reflections: also match ``b``'s mirror image, keeping the cheaper orientation.
         smoothing: curvature smoothing σ as a fraction of the perimeter.
+        refine: ``"none"`` (DTW's maps) or ``"elastic"``: move every point to where the
+            outlines' own shape puts it (the square-root-velocity distance after the best
+            rotation, in a band around the DTW path; ``--refine``).
         threads: worker threads (None: one per core); the result does not depend on it.
 
     Returns:
         Alignment: ``map_ab``, ``map_ba``, ``cost``, ``points_a``, ``points_b``,
-        ``reflected``, ``features``.
+        ``reflected``, ``features``, ``elastic_cost``.
 
     Raises:
         Error: an outline is not an (m, 2) numeric array, has a NaN, fewer than 3 distinct
             points or crosses itself; an option is out of range.
     """
-    options = _align_args(points, smoothing, features, step_penalty, reflections)
+    options = _align_args(points, smoothing, features, step_penalty, reflections, refine)
     return Alignment(_native.align(_outline(a, "a"), _outline(b, "b"), options,
                                    _threads(threads)))
 
@@ -397,7 +404,8 @@ class Result:
             without a map (outside a ``neighbors`` graph) (``maps/initial.npy``).
         final: int32 (n, n, N): the final maps, the same way (``maps/final.npy``).
         pairs: dict of 1-D arrays, one per column of ``pairs.csv`` (``source``, ``target``,
-            ``path`` as str arrays; the others float64, NaN for an empty cell).
+            ``path`` as str arrays; ``refined``, under ``refine="elastic"``, an object array
+            of True, False or None; the others float64, NaN for an empty cell).
         iterations: list of dicts, one per row of ``iterations.csv`` (None for an empty cell).
         summary: the dict of ``summary.json`` (its ``timings.write`` is 0 until written).
         front_end: the front end the DTW maps came from (None for maps given to
@@ -434,7 +442,12 @@ class Result:
         def make() -> Dict[str, np.ndarray]:
             columns = {}
             for name, values in self._native.pairs():
-                columns[name] = np.array(values, dtype=str) if isinstance(values, list) else values
+                if name == "refined":
+                    columns[name] = np.array(values, dtype=object)
+                elif isinstance(values, list):
+                    columns[name] = np.array(values, dtype=str)
+                else:
+                    columns[name] = values
             return columns
         return self._cached("pairs", make)
 
@@ -597,7 +610,7 @@ class Collection:
                                            _count(points, "points"))
 
     def run(self, *, points: int = 256, smoothing: float = 0.01, features: str = "auto",
-            step_penalty: float = 2.0, reflections: bool = False,
+            step_penalty: float = 2.0, reflections: bool = False, refine: str = "none",
             neighbors: Optional[int] = None, method: str = "lp", max_iter: int = 10,
             threshold: float = 1e-3, noise_tolerance: float = 3.0,
             stall_tolerance: float = 1e-3, lp_solver: str = "native",
@@ -618,6 +631,9 @@ class Collection:
                 :func:`align`); under ``"auto"`` the choice is made once for the collection.
             step_penalty: DTW step penalty (0: the paper's plain DTW).
             reflections: also match mirror images, keeping the cheaper orientation.
+            refine: ``"none"`` or ``"elastic"``: refine each pair's DTW maps once the front
+                end is chosen (see :func:`align`; ``pairs`` gains ``elastic_cost`` and
+                ``refined``).
             neighbors: match each shape only with its K nearest neighbours and optimize that
                 sparse graph (None: every pair, as the paper).
             method: ``"lp"`` (the paper's Algorithm 1), ``"lp-consensus"``, ``"cycle-sum"``,
@@ -639,7 +655,7 @@ class Collection:
             Error: an option out of range (named by its keyword).
             KeyboardInterrupt: Ctrl-C, within a pair's alignment or a round's LP.
         """
-        align = _align_args(points, smoothing, features, step_penalty, reflections)
+        align = _align_args(points, smoothing, features, step_penalty, reflections, refine)
         improve = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
                                 lp_solver, lp_generate, noise_floor)
         native = self._native.run(align, _count(neighbors, "neighbors", optional=True),
@@ -741,7 +757,7 @@ class PairMaps(NamedTuple):
 
 
 def align_pairs(points: Any, pairs: Any, *, features: str, smoothing: float = 0.01,
-                step_penalty: float = 2.0, reflections: bool = False,
+                step_penalty: float = 2.0, reflections: bool = False, refine: str = "none",
                 threads: Optional[int] = None) -> PairMaps:
     """Align a batch of pairs of resampled shapes by cyclic DTW: a pure function of its
     arguments, for spreading a run's pairwise stage over workers.
@@ -756,14 +772,17 @@ def align_pairs(points: Any, pairs: Any, *, features: str, smoothing: float = 0.
         features: one front end, ``"curvature"``, ``"multiscale"`` or ``"turning"``. For
             ``"auto"``, align the pairs under each of :data:`FRONT_ENDS` and choose with
             :func:`choose_front_end`, as a run does.
-        smoothing, step_penalty, reflections, threads: as for :meth:`Collection.run`.
+        smoothing, step_penalty, reflections, refine, threads: as for
+            :meth:`Collection.run` (``refine="elastic"`` refines each pair's maps under
+            ``features``; the costs stay the DTW costs).
 
     Returns:
         PairMaps: ``forward`` and ``backward`` int32 (m, N), ``cost`` float64 (m,).
     """
     points = _points3(points)
     pairs = _integers(pairs, "pairs", 2)
-    options = _align_args(points.shape[1], smoothing, features, step_penalty, reflections)
+    options = _align_args(points.shape[1], smoothing, features, step_penalty, reflections,
+                          refine)
     return PairMaps(*_native.align_pairs(points, pairs, options, _threads(threads)))
 
 

@@ -22,6 +22,7 @@ class _AlignArgs(TypedDict):
     features: str
     step_penalty: float
     reflections: bool
+    refine: str
 
 class _ImproveArgs(TypedDict):
     method: str
@@ -41,6 +42,7 @@ class _Alignment(TypedDict):
     points_b: _F64
     reflected: bool
     features: str
+    elastic_cost: Optional[float]
 
 def _defaults() -> Dict[str, Any]: ...
 def read(path: _Path, invert: bool) -> _F64: ...

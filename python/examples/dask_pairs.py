@@ -63,6 +63,10 @@ def distributed_run(client: Any, collection: contourmaps.Collection, *, points: 
         timings[name] = now - clock
         clock = now
 
+    if options.pop("refine", "none") != "none":
+        # A run refines after the front-end choice and keeps each pair's elastic cost for
+        # pairs.csv, which improve() does not take: not part of this example.
+        raise ValueError("distributed_run does not refine: use refine='none'")
     matching = {k: options.pop(k) for k in ("smoothing", "step_penalty", "reflections")
                 if k in options}
     resampled = collection.resampled(points)

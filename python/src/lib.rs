@@ -18,8 +18,8 @@ use contourmaps::output::{
 use contourmaps::render::RenderOptions;
 use contourmaps::{
     AlignOptions, Contour, ContourMap, Features, ImproveOptions, InputShape, LoadOptions,
-    MapCollection, Method, PairTable, Prepared, PreparedShape, Progress, RunOptions, RunResult,
-    Shape, Staging, Truth,
+    MapCollection, Method, PairTable, Prepared, PreparedShape, Progress, Refine, RunOptions,
+    RunResult, Shape, Staging, Truth,
 };
 use nalgebra::Point2;
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray2};
@@ -444,6 +444,20 @@ fn method_of(name: &str) -> PyResult<Method> {
         })
 }
 
+fn refine_of(name: &str) -> PyResult<Refine> {
+    Refine::ALL
+        .iter()
+        .find(|r| r.name() == name)
+        .copied()
+        .ok_or_else(|| {
+            let all: Vec<&str> = Refine::ALL.iter().map(|r| r.name()).collect();
+            invalid(format!(
+                "invalid refine: {name:?} is not one of {}",
+                all.join(", ")
+            ))
+        })
+}
+
 fn solver_of(name: &str) -> PyResult<LpSolver> {
     match name {
         "native" => Ok(LpSolver::Native),
@@ -467,6 +481,7 @@ struct AlignArgs {
     features: String,
     step_penalty: f64,
     reflections: bool,
+    refine: String,
 }
 
 impl AlignArgs {
@@ -476,7 +491,8 @@ impl AlignArgs {
             .with_smoothing(self.smoothing)
             .with_features(features_of(&self.features)?)
             .with_step_penalty(self.step_penalty)
-            .with_reflections(self.reflections);
+            .with_reflections(self.reflections)
+            .with_refine(refine_of(&self.refine)?);
         options.validate().map_err(py_error)?;
         Ok(options)
     }
@@ -528,6 +544,7 @@ fn _defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("features", align.features.name())?;
     d.set_item("step_penalty", align.step_penalty)?;
     d.set_item("reflections", align.reflections)?;
+    d.set_item("refine", align.refine.name())?;
     d.set_item("neighbors", RunOptions::default().neighbors)?;
     d.set_item("method", improve.method.name())?;
     d.set_item("max_iter", improve.max_iterations)?;
@@ -661,6 +678,7 @@ fn align<'py>(
     d.set_item("points_b", points_array(py, &pair.points_b)?)?;
     d.set_item("reflected", pair.reflected)?;
     d.set_item("features", pair.features.name())?;
+    d.set_item("elastic_cost", pair.elastic_cost)?;
     Ok(d)
 }
 
@@ -879,6 +897,17 @@ fn table_columns<'py>(py: Python<'py>, table: &Table) -> PyResult<Bound<'py, PyL
             "source" | "target" | "path" => {
                 PyList::new(py, cells.map(str::to_string).collect::<Vec<_>>())?.into_any()
             }
+            // true / false, empty outside a sparse graph: a list of bool or None.
+            "refined" => PyList::new(
+                py,
+                cells
+                    .map(|cell| match cell {
+                        "" => None,
+                        text => Some(text == "true"),
+                    })
+                    .collect::<Vec<_>>(),
+            )?
+            .into_any(),
             _ => {
                 let values = cells
                     .map(|cell| match cell {

@@ -35,7 +35,7 @@ def test_run_takes_every_option_of_the_cli_run_command():
     write = set(inspect.signature(contourmaps.Result.write).parameters) - {"self"}
     # `contourmaps run --help`'s flags, with - as _ (--out is write's first argument, --pair
     # its `pairs`, --no-render its `render`).
-    flags = {"skip_bad", "recursive", "invert", "points", "smoothing", "reflections",
+    flags = {"skip_bad", "recursive", "invert", "points", "smoothing", "reflections", "refine",
              "features", "step_penalty", "neighbors", "out", "method", "max_iter", "threshold",
              "noise_tolerance", "stall_tolerance", "lp_solver", "lp_generate", "noise_floor",
              "render", "transfer", "pairs", "export_lp", "threads"}

@@ -96,3 +96,28 @@ def test_write_writes_what_the_cli_writes(airplanes_cli, airplanes_result, tmp_p
         assert "input folder" in str(e)
     else:
         raise AssertionError("writing into the input folder was accepted")
+
+
+def test_refine_elastic_equals_the_cli(cli, tmp_path):
+    from conftest import run_cli
+
+    out = tmp_path / "refined"
+    run_cli(cli, "run", str(AIRPLANES), "--out", str(out), "--no-render", "--points", "64",
+            "--features", "curvature", "--refine", "elastic")
+    result = contourmaps.Collection.from_folder(AIRPLANES).run(points=64, features="curvature",
+                                                               refine="elastic")
+    assert np.array_equal(result.final, np.load(out / "maps" / "final.npy"))
+    assert np.array_equal(result.initial, np.load(out / "maps" / "initial.npy"))
+    header, rows = read_csv(out / "pairs.csv")
+    assert list(result.pairs) == header and "refined" in header
+    refined = [row[header.index("refined")] for row in rows]
+    assert [{True: "true", False: "false", None: ""}[v] for v in result.pairs["refined"]] == \
+        refined
+    costs = [float(row[header.index("elastic_cost")]) for row in rows]
+    assert np.array_equal(result.pairs["elastic_cost"], costs)
+    assert result.summary["options"]["refine"] == "elastic"
+    i, j = result.names.index("bizjet_02"), result.names.index("prop_02")
+    pair = contourmaps.align(contourmaps.read(AIRPLANES / "bizjet_02.svg"),
+                             contourmaps.read(AIRPLANES / "prop_02.svg"), points=64,
+                             features="curvature", refine="elastic")
+    assert np.array_equal(pair.map_ab, result.initial[i, j]) and pair.elastic_cost > 0

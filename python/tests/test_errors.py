@@ -67,6 +67,8 @@ def test_options_out_of_range_are_named_by_keyword():
         contourmaps.resample(SQUARE, points=-1)
     with pytest.raises(Error, match='invalid features: "fourier" is not one of'):
         contourmaps.align(SQUARE, SQUARE, features="fourier")
+    with pytest.raises(Error, match='invalid refine: "sharp" is not one of none, elastic'):
+        contourmaps.align(SQUARE, SQUARE, refine="sharp")
     with pytest.raises(Error, match="invalid step_penalty"):
         contourmaps.align(SQUARE, SQUARE, step_penalty=-1.0)
     collection = contourmaps.Collection([star(k) for k in range(3)])
