@@ -49,6 +49,14 @@ pub struct AlignOptions {
     ///
     /// Default value: false.
     pub reflections: bool,
+    /// Landmark names (as in `NAME.landmarks.csv`) that are fixed correspondences: between two
+    /// shapes that both carry some of them, the warping path passes through each shared pair,
+    /// so every anchor is mapped exactly onto its counterpart ([`crate::dtw::align_anchored`]);
+    /// pairs that share none are aligned as without anchors. Used by [`crate::match_pairs`] and
+    /// [`crate::run`], where shapes carry landmarks; [`align`] has none, so it ignores them.
+    ///
+    /// Default value: none.
+    pub anchors: Vec<String>,
 }
 
 impl Default for AlignOptions {
@@ -59,6 +67,7 @@ impl Default for AlignOptions {
             features: Features::default(),
             step_penalty: DEFAULT_STEP_PENALTY,
             reflections: false,
+            anchors: Vec::new(),
         }
     }
 }
@@ -94,12 +103,36 @@ impl AlignOptions {
         self
     }
 
+    /// Sets [`AlignOptions::anchors`].
+    pub fn with_anchors(mut self, value: Vec<String>) -> Self {
+        self.anchors = value;
+        self
+    }
+
     /// Checks the values are usable.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], or
-    /// a negative or infinite step penalty.
+    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25],
+    /// a negative or infinite step penalty, or an anchor name that is empty, holds a comma or
+    /// is given twice.
     pub fn validate(&self) -> Result<()> {
+        for (k, name) in self.anchors.iter().enumerate() {
+            let problem = if name.trim().is_empty() {
+                Some("an anchor name is empty".to_string())
+            } else if name.contains(',') {
+                Some(format!("anchor name {name:?} holds a comma"))
+            } else if self.anchors[..k].contains(name) {
+                Some(format!("anchor {name:?} is given twice"))
+            } else {
+                None
+            };
+            if let Some(reason) = problem {
+                return Err(Error::InvalidOption {
+                    option: "AlignOptions::anchors",
+                    reason,
+                });
+            }
+        }
         if !(MIN_POINTS..=MAX_POINTS).contains(&self.points) {
             return Err(Error::InvalidOption {
                 option: "AlignOptions::points",

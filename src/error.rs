@@ -35,6 +35,17 @@ pub enum Error {
         /// The second file.
         second: PathBuf,
     },
+    /// Two shapes carry anchors (`AlignOptions::anchors`) in different cyclic orders along
+    /// their outlines, so no warping path passes through them all.
+    #[error("{} and {}: {problem}", first.display(), second.display())]
+    Anchors {
+        /// The first shape's file (its name, for a shape made in memory).
+        first: PathBuf,
+        /// The second shape's file.
+        second: PathBuf,
+        /// Which anchors, and what to do.
+        problem: String,
+    },
     /// The consistency optimization needs triangles, so at least three shapes.
     #[error(
         "{}: found {}, need at least 3 (the consistency LP works on triangles){}",

@@ -68,6 +68,20 @@ impl Truth {
         Truth { labels, landmarks }
     }
 
+    /// The same truth without the landmarks named in `names` (the anchors of a run, which the
+    /// maps are given and so cannot be judged by).
+    pub fn without_landmarks(&self, names: &[String]) -> Truth {
+        Truth {
+            labels: self.labels.clone(),
+            landmarks: self
+                .landmarks
+                .iter()
+                .filter(|(name, _)| !names.contains(name))
+                .map(|(name, &p)| (name.clone(), p))
+                .collect(),
+        }
+    }
+
     /// True when the shape has labels or landmarks.
     pub fn is_some(&self) -> bool {
         self.labels.is_some() || !self.landmarks.is_empty()

@@ -72,6 +72,11 @@ struct InputArgs {
     /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
     #[arg(long, default_value_t = AlignOptions::default().step_penalty)]
     step_penalty: f64,
+    /// Landmarks (of NAME.landmarks.csv) that are fixed correspondences: between two shapes
+    /// that share some, the maps send each onto its counterpart exactly. The landmark error
+    /// is then measured on the other landmarks.
+    #[arg(long, value_name = "NAME[,NAME...]", value_delimiter = ',')]
+    anchors: Vec<String>,
     /// Match each shape only with its K nearest neighbours (by a Fourier descriptor of its
     /// outline) and optimize that sparse map graph; every other pair gets the composition
     /// along its shortest path. For collections of hundreds of shapes or more.
@@ -323,6 +328,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_anchors(self.anchors.clone())
     }
 
     fn run_options(&self, improve: ImproveOptions) -> Result<RunOptions> {
@@ -362,6 +368,7 @@ fn flag(option: &str) -> &str {
         "AlignOptions::points" => "--points",
         "AlignOptions::smoothing" => "--smoothing",
         "AlignOptions::step_penalty" => "--step-penalty",
+        "AlignOptions::anchors" => "--anchors",
         "RunOptions::neighbors" => "--neighbors",
         "ImproveOptions::consistency_threshold" => "--threshold",
         "ImproveOptions::noise_tolerance" => "--noise-tolerance",
@@ -501,16 +508,51 @@ fn finish_run(
         format!("features {}, ", front_end_text(f))
     });
     eprintln!(
-        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}; wrote {}",
+        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}{}; wrote {}",
         count(result.shapes.len(), "shape"),
         result.options.improve.method.name(),
         result.improvement.stop.as_str(),
         count(rows.len() - 1, "round"),
         rows[0].consistency,
         rows.last().expect("one row").consistency,
+        anchors_text(result),
         out.display()
     );
     Ok(())
+}
+
+/// With anchors, what the landmark error is measured on: ", anchors nose: landmark error on
+/// the 5 other landmarks 0.0761 → 0.0035"; empty without.
+fn anchors_text(result: &RunResult) -> String {
+    let anchors = &result.options.align.anchors;
+    if anchors.is_empty() {
+        return String::new();
+    }
+    let mut others: Vec<&String> = result
+        .shapes
+        .iter()
+        .flat_map(|s| s.truth.landmarks.keys())
+        .filter(|name| !anchors.contains(name))
+        .collect();
+    others.sort();
+    others.dedup();
+    let mean = |k: usize| {
+        let values: Vec<f64> = result.accuracy[k]
+            .values()
+            .filter_map(|a| a.landmark)
+            .collect();
+        (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+    };
+    let error = match (mean(0), mean(result.accuracy.len() - 1)) {
+        (Some(a), Some(b)) => format!(" {a:.4} → {b:.4}"),
+        _ => " (none)".to_string(),
+    };
+    format!(
+        ", anchors {}: landmark error on the {} other landmark{}{error}",
+        anchors.join(","),
+        others.len(),
+        if others.len() == 1 { "" } else { "s" },
+    )
 }
 
 /// "multiscale (auto: warp residual curvature 0.021, multiscale 0.013, turning 0.015)", or the

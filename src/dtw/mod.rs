@@ -18,10 +18,12 @@
 //! middle of the run of points it is matched with, so m_AB and m_BA describe the same
 //! alignment seen from both sides.
 
+mod anchored;
 mod brute;
 mod cdtw;
 mod pairs;
 
+pub use anchored::{align_anchored, align_pairs_anchored, AnchorOrder, AnchoredAlignment};
 pub use brute::align_cyclic_brute_force;
 use cdtw::fill_run;
 pub use cdtw::CyclicDtw;

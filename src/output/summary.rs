@@ -40,12 +40,53 @@ struct Summary<'a> {
     consistency: Before<f64>,
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
+    /// With anchors only: which, how many matched pairs shared one, and the landmarks
+    /// `landmark_error` is measured on (the others).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    anchors: Option<Anchors>,
     options: serde_json::Value,
     /// The front end the DTW maps came from, and under `--features auto` every candidate's
     /// mean warp residual; null for maps given to `improve`.
     front_end: serde_json::Value,
     skipped: &'a [SkippedShape],
     timings: Timings,
+}
+
+#[derive(Serialize)]
+struct Anchors {
+    names: Vec<String>,
+    /// Unordered matched pairs whose two shapes share at least one anchor.
+    anchored_pairs: usize,
+    /// The landmarks `landmark_error` is measured on: every landmark name but the anchors.
+    landmark_error_on: Vec<String>,
+}
+
+/// The anchors of a run and what its landmark error is measured on; `None` without anchors.
+fn anchors(result: &RunResult) -> Option<Anchors> {
+    let names = &result.options.align.anchors;
+    if names.is_empty() {
+        return None;
+    }
+    let carries = |i: usize, name: &String| result.shapes[i].truth.landmarks.contains_key(name);
+    let anchored_pairs = result
+        .initial
+        .pairs()
+        .filter(|&(i, j)| i < j && names.iter().any(|a| carries(i, a) && carries(j, a)))
+        .count();
+    let mut on: Vec<String> = result
+        .shapes
+        .iter()
+        .flat_map(|s| s.truth.landmarks.keys())
+        .filter(|name| !names.contains(name))
+        .cloned()
+        .collect();
+    on.sort();
+    on.dedup();
+    Some(Anchors {
+        names: names.clone(),
+        anchored_pairs,
+        landmark_error_on: on,
+    })
 }
 
 #[derive(Serialize)]
@@ -88,6 +129,7 @@ pub(super) fn write_summary(
         },
         label_error: both(|a| a.label),
         landmark_error: both(|a| a.landmark),
+        anchors: anchors(result),
         options: serde_json::json!({
             "smoothing": align.smoothing,
             "features": align.features.name(),

@@ -1,7 +1,7 @@
 //! The matching stage: which pairs to align, and their DTW maps under the chosen front end.
 
 use super::PreparedShape;
-use crate::dtw::{align_pairs, all_pairs, PairwiseMaps};
+use crate::dtw::{align_pairs, align_pairs_anchored, all_pairs, AnchorOrder, PairwiseMaps};
 use crate::features::{Features, Signal, TurningSample};
 use crate::front_end::{choose, Candidate, FrontEnd};
 use crate::planar_fit::mean_warp_residual;
@@ -40,6 +40,10 @@ pub struct Matching {
 
 /// Aligns the unordered `pairs` (i < j) of `shapes` by exact cyclic DTW, in parallel.
 ///
+/// With [`AlignOptions::anchors`], each pair that shares anchors (landmarks of those names on
+/// both shapes, as [`crate::Truth::landmarks`] placed them) is aligned through them
+/// ([`crate::dtw::align_pairs_anchored`]), under every front end tried.
+///
 /// With a given [`AlignOptions::features`] the shapes' own signals are aligned. Under
 /// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
 /// (the signals computed from the shapes), each candidate's maps are scored by their mean warp
@@ -48,7 +52,9 @@ pub struct Matching {
 ///
 /// # Errors
 /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`];
-/// [`Error::InvalidMaps`] for a pair that is not of two distinct shapes `i < j` of `shapes`.
+/// [`Error::InvalidMaps`] for a pair that is not of two distinct shapes `i < j` of `shapes`;
+/// [`Error::InvalidOption`] for an anchor that no shape carries; [`Error::Anchors`] for a pair
+/// whose shared anchors lie in different cyclic orders on its two outlines.
 ///
 /// # Complexity
 /// One cyclic alignment per pair and candidate ([`crate::dtw::align_cyclic`]), plus
@@ -66,6 +72,8 @@ pub fn match_pairs(
             "pair ({i}, {j}) is not two shapes i < j among {n}"
         )));
     }
+    let anchors = anchor_points(shapes, &options.anchors)?;
+    let anchors = anchors.as_deref();
     let candidates: &[Features] = match options.features {
         Features::Auto => &Features::CANDIDATES,
         _ => &[],
@@ -77,7 +85,9 @@ pub fn match_pairs(
     progress.start(&what, (pairs.len() * candidates.len().max(1)) as u64);
     let matching = if candidates.is_empty() {
         let signals: Vec<&Signal> = shapes.iter().map(|s| &s.signal).collect();
-        let PairwiseMaps { maps, costs } = align_signals(&signals, pairs, options, progress);
+        let PairwiseMaps { maps, costs } =
+            align_signals(&signals, anchors, pairs, options, progress)
+                .map_err(|e| order_error(shapes, options, e))?;
         Matching {
             maps,
             costs,
@@ -97,11 +107,12 @@ pub fn match_pairs(
                     .map(|s| Signal::of(&s.shape, features, options.smoothing))
                     .collect();
                 let borrowed: Vec<&Signal> = signals.iter().collect();
-                let maps = align_signals(&borrowed, pairs, options, progress);
+                let maps = align_signals(&borrowed, anchors, pairs, options, progress)
+                    .map_err(|e| order_error(shapes, options, e))?;
                 let residual = mean_warp_residual(&points, &maps.maps);
-                (Candidate { features, residual }, maps, signals)
+                Ok((Candidate { features, residual }, maps, signals))
             })
-            .collect();
+            .collect::<Result<_>>()?;
         let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
         let chosen = choose(&scores);
         let at = scores.iter().position(|c| c.features == chosen);
@@ -122,13 +133,93 @@ pub fn match_pairs(
     Ok(matching)
 }
 
-/// Pairwise DTW of one kind of signal (every shape's must be of the same kind).
+/// Where each anchor of `names` falls on each shape (`None` where a shape lacks it); `None`
+/// without anchors.
+///
+/// # Errors
+/// [`Error::InvalidOption`] for an anchor that no shape carries.
+fn anchor_points(
+    shapes: &[PreparedShape],
+    names: &[String],
+) -> Result<Option<Vec<Vec<Option<u32>>>>> {
+    if names.is_empty() {
+        return Ok(None);
+    }
+    if let Some(missing) = names
+        .iter()
+        .find(|name| !shapes.iter().any(|s| s.truth.landmarks.contains_key(*name)))
+    {
+        return Err(Error::InvalidOption {
+            option: "AlignOptions::anchors",
+            reason: format!("no shape has a landmark named {missing:?} (NAME.landmarks.csv)"),
+        });
+    }
+    Ok(Some(
+        shapes
+            .iter()
+            .map(|s| {
+                names
+                    .iter()
+                    .map(|name| s.truth.landmarks.get(name).copied())
+                    .collect()
+            })
+            .collect(),
+    ))
+}
+
+/// An [`AnchorOrder`] in the user's words: both shapes' files and the anchors' names.
+fn order_error(shapes: &[PreparedShape], options: &AlignOptions, order: AnchorOrder) -> Error {
+    let file = |k: usize| {
+        let shape = &shapes[k];
+        if shape.source.as_os_str().is_empty() {
+            std::path::PathBuf::from(&shape.name)
+        } else {
+            shape.source.clone()
+        }
+    };
+    let names: Vec<&str> = order
+        .anchors
+        .iter()
+        .map(|&k| options.anchors[k].as_str())
+        .collect();
+    let (i, j) = order.pair;
+    let orientation = if options.reflections {
+        ", in either orientation"
+    } else {
+        ""
+    };
+    Error::Anchors {
+        first: file(i),
+        second: file(j),
+        problem: format!(
+            "anchors {} lie in a different order along the two outlines{orientation}, so no \
+             correspondence can keep them all; check these landmarks, or anchor fewer of them",
+            names.join(", ")
+        ),
+    }
+}
+
+/// Pairwise DTW of one kind of signal (every shape's must be of the same kind), through the
+/// shapes' shared `anchors` when given.
 fn align_signals(
     signals: &[&Signal],
+    anchors: Option<&[Vec<Option<u32>>]>,
     pairs: &[(usize, usize)],
     options: &AlignOptions,
     progress: &dyn Progress,
-) -> PairwiseMaps {
+) -> std::result::Result<PairwiseMaps, AnchorOrder> {
+    fn go<S: crate::dtw::Sample>(
+        signals: &[Vec<S>],
+        anchors: Option<&[Vec<Option<u32>>]>,
+        pairs: &[(usize, usize)],
+        options: &AlignOptions,
+        progress: &dyn Progress,
+    ) -> std::result::Result<PairwiseMaps, AnchorOrder> {
+        match anchors {
+            None => Ok(align_pairs(signals, pairs, options, progress)),
+            Some(anchors) => align_pairs_anchored(signals, anchors, pairs, options, progress),
+        }
+    }
     let scalar: Option<Vec<Vec<f64>>> = signals
         .iter()
         .map(|s| s.as_curvature().map(<[f64]>::to_vec))
@@ -138,11 +229,11 @@ fn align_signals(
         .map(|s| s.as_turning().map(<[TurningSample]>::to_vec))
         .collect();
     match (scalar, turning) {
-        (Some(signals), _) => align_pairs(&signals, pairs, options, progress),
-        (None, Some(signals)) => align_pairs(&signals, pairs, options, progress),
+        (Some(signals), _) => go(&signals, anchors, pairs, options, progress),
+        (None, Some(signals)) => go(&signals, anchors, pairs, options, progress),
         (None, None) => {
             let signals: Vec<_> = signals.iter().map(|s| s.to_multi_scale()).collect();
-            align_pairs(&signals, pairs, options, progress)
+            go(&signals, anchors, pairs, options, progress)
         }
     }
 }

@@ -133,7 +133,8 @@ pub struct RunResult {
     /// ([`Improvement::complete_maps`]) when it fits [`RunOptions::complete_limit`].
     pub completed: Option<MapCollection>,
     /// Accuracy of every map of every iterate, `accuracy[k]` for Mᵏ (the last: of every
-    /// final map, also the completed ones of a sparse graph).
+    /// final map, also the completed ones of a sparse graph). Landmark errors leave out the
+    /// anchors ([`AlignOptions::anchors`]): the maps were given those.
     pub accuracy: Vec<PairTable<Accuracy>>,
     /// The shapes seriated by how much their original maps distort them (`order.csv`: spectral
     /// seriation of the maps' curvature misfit and Procrustes distance): a morph's frames in order, up to reversal.
@@ -226,7 +227,8 @@ impl Progress for Evaluating<'_> {
 }
 
 /// The part of a run after matching: improves the maps `initial` between prepared shapes
-/// with [`RunOptions::improve`] and evaluates every iterate against the shapes' truth. For
+/// with [`RunOptions::improve`] and evaluates every iterate against the shapes' truth (its
+/// landmarks less the anchors of [`AlignOptions::anchors`], which the maps were given). For
 /// maps computed by any method.
 ///
 /// # Errors
@@ -246,7 +248,12 @@ pub fn run_on_maps(
         .iter()
         .map(|s| Metric::Uniform { len: s.shape.len() })
         .collect();
-    let truth: Vec<Truth> = shapes.iter().map(|s| s.truth.clone()).collect();
+    // Anchors are given to the matching, so the accuracy is judged on the other landmarks.
+    let anchors = &options.align.anchors;
+    let truth: Vec<Truth> = shapes
+        .iter()
+        .map(|s| s.truth.without_landmarks(anchors))
+        .collect();
     let start = Instant::now();
     let evaluating = Evaluating {
         inner: progress,
