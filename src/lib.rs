@@ -75,6 +75,7 @@ mod interop;
 pub mod io;
 mod map;
 mod metric;
+mod morphometrics;
 mod neighbors;
 pub mod output;
 mod pairs;
@@ -94,9 +95,18 @@ pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
 pub use interop::{read_maps, read_points_folder};
-pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
+pub use io::{
+    load_collection, parse_tps, read_outline, read_tps, write_tps, Collection, InputShape,
+    LoadOptions, TpsSpecimen,
+};
 pub use map::ContourMap;
 pub use metric::Metric;
+pub use morphometrics::{
+    circular_median, procrustes, propagate_labels, propagate_landmarks, semilandmarks,
+    Corresponded, Morphometrics, MorphometricsOptions, Pca, Procrustes, Reference,
+    TransferredLabels, TransferredLandmark, GPA_MAX_ITERATIONS, GPA_TOLERANCE, MEDOID_JUDGES,
+    PCA_MAX_COMPONENTS,
+};
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;
 pub use pipeline::{

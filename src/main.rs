@@ -9,7 +9,7 @@ use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
 use contourmaps::{
     evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
     write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection,
-    Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    Method, Metric, MorphometricsOptions, Prepared, Progress, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -155,6 +155,22 @@ struct OutputArgs {
     /// any LP solver and check against iterations.csv's lp_objective.
     #[arg(long)]
     export_lp: bool,
+    /// The shape whose point order corresponded/ and semilandmarks.tps use (default: the
+    /// medoid under the final maps).
+    #[arg(long, value_name = "NAME")]
+    reference: Option<String>,
+    /// Semilandmarks per shape in semilandmarks.tps, after the anchors: evenly spaced along the
+    /// reference's outline, carried to each shape by its final map (at most --points).
+    #[arg(long, value_name = "K", default_value_t = MorphometricsOptions::default().tps_points)]
+    tps_points: usize,
+}
+
+impl OutputArgs {
+    fn morphometrics(&self) -> MorphometricsOptions {
+        MorphometricsOptions::default()
+            .with_reference(self.reference.clone())
+            .with_tps_points(self.tps_points)
+    }
 }
 
 #[derive(Args)]
@@ -376,6 +392,7 @@ fn flag(option: &str) -> &str {
         "ImproveOptions::noise_floor" => "--noise-floor",
         "ImproveOptions::method" => "--method",
         "RenderOptions::pairs" => "--pair",
+        "MorphometricsOptions::reference" => "--reference",
         other => other,
     }
 }
@@ -491,7 +508,7 @@ fn finish_run(
     output: &OutputArgs,
 ) -> Result<()> {
     let bars = Bars::new();
-    write_run(result, &staging, skipped, &bars)?;
+    write_run(result, &staging, skipped, &bars).map_err(cli_error)?;
     if output.export_lp {
         write_lps(result, &staging)?;
     }
@@ -572,7 +589,11 @@ fn front_end_text(front_end: &FrontEnd) -> String {
 
 fn run(args: &RunArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = args.input.run_options(improve)?;
+    let options = args
+        .input
+        .run_options(improve)?
+        .with_morphometrics(args.output.morphometrics());
+    options.validate().map_err(cli_error)?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }
@@ -620,7 +641,10 @@ fn read_points_and_maps(
 
 fn improve(args: &ImproveArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = RunOptions::default().with_improve(improve);
+    let options = RunOptions::default()
+        .with_improve(improve)
+        .with_morphometrics(args.output.morphometrics());
+    options.validate().map_err(cli_error)?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }

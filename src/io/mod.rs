@@ -9,6 +9,7 @@
 //! | `.svg`, `.svgz` | [`svg::read_svg`]: the outer boundary of what the drawing fills (of its strokes when nothing is filled) | the root `<svg>`'s user units, y down |
 //! | `.csv`, `.txt` | [`read_polyline`]: `x,y` rows, closed implicitly, must not cross itself | as written |
 //! | `.png`, `.gif`, `.bmp`, `.jpg`, `.jpeg` | [`silhouette::read_silhouette`]: the outer boundary of the largest foreground region (dark on light, light on dark with [`LoadOptions::invert`], or opaque on transparent) | pixels, y down, pixel centres at `(col + 0.5, row + 0.5)` |
+//! | `.tps` | [`read_tps`] and [`tps_shapes`]: one shape per specimen, named by its `ID=` (else its `IMAGE=`), its outline its one curve (`CURVES=1` or `OUTLINES=1`), its landmarks `lm1`, `lm2`, … from `LM=` | tpsDig's, times `SCALE=`, y negated (tpsDig's y points up) |
 //!
 //! Every reader's errors name the file (and the line, for text formats) and say what is wrong.
 
@@ -18,6 +19,7 @@ mod silhouette;
 mod simple;
 mod svg;
 mod text;
+mod tps;
 
 pub use annotations::{
     parse_labels, parse_landmarks, read_labels, read_landmarks, MAX_ANNOTATION_DISTANCE,
@@ -26,6 +28,7 @@ pub use polyline::{parse_polyline, read_polyline};
 pub use silhouette::{contour_from_image, read_silhouette};
 pub(crate) use simple::find_crossing;
 pub use svg::{contour_from_svg, read_svg, SvgOptions};
+pub use tps::{parse_tps, read_tps, tps_name, tps_shapes, write_tps, TpsSpecimen};
 
 use crate::{Contour, Error, Result};
 use nalgebra::Point2;
@@ -181,6 +184,7 @@ enum FileKind {
     Svg,
     Polyline,
     Image,
+    Tps,
     Labels,
     Landmarks,
 }
@@ -203,6 +207,7 @@ fn classify(path: &Path) -> Option<(String, FileKind)> {
         (".bmp", FileKind::Image),
         (".jpg", FileKind::Image),
         (".jpeg", FileKind::Image),
+        (".tps", FileKind::Tps),
     ] {
         if lower.ends_with(suffix) && lower.len() > suffix.len() {
             return Some((file[..file.len() - suffix.len()].to_string(), kind));
@@ -212,7 +217,8 @@ fn classify(path: &Path) -> Option<(String, FileKind)> {
 }
 
 /// The outline extensions, as error messages list them.
-const OUTLINE_EXTENSIONS: &str = ".svg, .svgz, .csv, .txt, .png, .gif, .bmp, .jpg or .jpeg";
+const OUTLINE_EXTENSIONS: &str =
+    ".svg, .svgz, .csv, .txt, .png, .gif, .bmp, .jpg, .jpeg or a .tps specimen";
 
 /// Reads one outline file, choosing the reader by extension (see the module docs).
 ///
@@ -274,10 +280,15 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
     let mut labels: BTreeMap<String, PathBuf> = BTreeMap::new();
     let mut landmarks: BTreeMap<String, PathBuf> = BTreeMap::new();
     let mut seen: BTreeMap<(String, FileKind), PathBuf> = BTreeMap::new();
+    let mut tps_files = Vec::new();
     for (class, path) in files {
         let Some((name, kind)) = classify(&path) else {
             continue;
         };
+        if kind == FileKind::Tps {
+            tps_files.push((class, path));
+            continue;
+        }
         let kind_key = match kind {
             FileKind::Svg | FileKind::Polyline | FileKind::Image => FileKind::Svg,
             other => other,
@@ -296,7 +307,7 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
         }
         seen.insert((name.clone(), kind_key), path.clone());
         match kind {
-            FileKind::Svg | FileKind::Polyline | FileKind::Image => {
+            FileKind::Svg | FileKind::Polyline | FileKind::Image | FileKind::Tps => {
                 outlines.insert(name, (path, class));
             }
             FileKind::Labels => {
@@ -307,8 +318,43 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
             }
         }
     }
+    let mut shapes = Vec::new();
+    let mut skipped = Vec::new();
+    // A TPS file holds many shapes, named from inside it (see tps_shapes).
+    let mut from_tps: BTreeMap<String, InputShape> = BTreeMap::new();
+    for (class, path) in tps_files {
+        let read = read_tps(&path).and_then(|specimens| tps_shapes(&specimens, &path));
+        let read = match read {
+            Ok(read) => read,
+            Err(e) if options.skip_bad => {
+                skipped.push((path, e.full_message()));
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        for shape in read {
+            let other = outlines
+                .get(&shape.name)
+                .map(|(p, _)| p.clone())
+                .or_else(|| from_tps.get(&shape.name).map(|s| s.path.clone()));
+            if let Some(first) = other {
+                return Err(Error::DuplicateName {
+                    name: shape.name,
+                    first,
+                    second: path.clone(),
+                });
+            }
+            from_tps.insert(
+                shape.name.clone(),
+                InputShape {
+                    class: class.clone(),
+                    ..shape
+                },
+            );
+        }
+    }
     for (name, path) in labels.iter().chain(&landmarks) {
-        if !outlines.contains_key(name) {
+        if !outlines.contains_key(name) && !from_tps.contains_key(name) {
             return Err(Error::input(
                 path,
                 format!(
@@ -317,8 +363,22 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
             ));
         }
     }
-    let mut shapes = Vec::new();
-    let mut skipped = Vec::new();
+    for (name, mut shape) in from_tps {
+        let annotated = (|| -> Result<()> {
+            if let Some(p) = labels.get(&name) {
+                shape.labels = Some(read_labels(p, &shape.contour)?);
+            }
+            if let Some(p) = landmarks.get(&name) {
+                shape.landmarks = Some(read_landmarks(p, &shape.contour)?);
+            }
+            Ok(())
+        })();
+        match annotated {
+            Ok(()) => shapes.push(shape),
+            Err(e) if options.skip_bad => skipped.push((shape.path.clone(), e.full_message())),
+            Err(e) => return Err(e),
+        }
+    }
     for (name, (path, class)) in outlines {
         match read_shape(
             &name,
@@ -332,6 +392,8 @@ pub fn load_collection(folder: &Path, options: &LoadOptions) -> Result<Collectio
             Err(e) => return Err(e),
         }
     }
+    // TPS specimens came first: back to name order.
+    shapes.sort_by(|a, b| a.name.cmp(&b.name));
     if shapes.len() < 3 {
         return Err(Error::TooFewShapes {
             folder: folder.to_path_buf(),

@@ -9,6 +9,7 @@
 
 mod compare;
 mod maps;
+mod morphometrics;
 mod pairs;
 mod run_tables;
 mod staging;
@@ -26,11 +27,14 @@ use crate::pipeline::RunResult;
 use crate::{Error, PairTable, Progress, Result};
 
 /// Writes every table of a run into `staging`: `shapes.csv`, points, maps, `pairs.csv`, `iterations.csv`,
-/// `usage.csv`, `usage.dot`, `confidence.csv`, `order.csv` and `summary.json` (which lists
-/// `skipped`, the files a `--skip-bad` run left out). `progress` advances once per table.
+/// `usage.csv`, `usage.dot`, `confidence.csv`, `order.csv`, the morphometric files
+/// (`corresponded/`, `semilandmarks.tps`, and `transferred/` when only some shapes are
+/// annotated) and `summary.json` (which lists `skipped`, the files a `--skip-bad` run left out).
+/// `progress` advances once per table.
 ///
 /// # Errors
-/// [`Error::Io`] when a file cannot be written.
+/// [`Error::Io`] when a file cannot be written; [`Error::InvalidOption`] for a reference
+/// ([`crate::MorphometricsOptions::reference`]) that names no shape.
 pub fn write_run(
     result: &RunResult,
     staging: &Staging,
@@ -39,7 +43,7 @@ pub fn write_run(
 ) -> Result<()> {
     let started = std::time::Instant::now();
     let names = result.names();
-    let steps: [&dyn Fn() -> Result<()>; 10] = [
+    let steps: [&dyn Fn() -> Result<()>; 18] = [
         &|| run_tables::write_shapes(result, staging),
         &|| maps::write_points(&result.shapes, staging),
         &|| maps::write_maps(&result.initial, &names, "initial", staging),
@@ -49,6 +53,14 @@ pub fn write_run(
         &|| run_tables::write_usage(result, &names, staging),
         &|| run_tables::write_confidence(result, &names, staging),
         &|| run_tables::write_order(result, &names, staging),
+        &|| morphometrics::write_corresponded(result, staging),
+        &|| morphometrics::write_aligned(result, staging),
+        &|| morphometrics::write_mean(result, staging),
+        &|| morphometrics::write_pca(result, staging),
+        &|| morphometrics::write_procrustes(result, staging),
+        &|| morphometrics::write_semilandmarks(result, staging),
+        &|| morphometrics::write_transferred_labels(result, staging),
+        &|| morphometrics::write_transferred_landmarks(result, staging),
         &|| summary::write_summary(result, skipped, started, staging),
     ];
     progress.start(

@@ -10,9 +10,14 @@ use crate::consistency::{improve, ImproveOptions, Improvement, Method};
 use crate::eval::{evaluate, Accuracy, Truth};
 use crate::front_end::FrontEnd;
 use crate::io::Collection;
-use crate::{AlignOptions, Error, MapCollection, Metric, PairTable, Progress, Result};
+use crate::morphometrics::{
+    propagate_labels, propagate_landmarks, Corresponded, Morphometrics, MorphometricsOptions,
+    Procrustes, TransferredLabels, TransferredLandmark,
+};
+use crate::{AlignOptions, ContourMap, Error, MapCollection, Metric, PairTable, Progress, Result};
 use nalgebra::Point2;
-use std::sync::Mutex;
+use std::borrow::Cow;
+use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 
 /// Settings of a whole run: one options struct per stage.
@@ -41,6 +46,11 @@ pub struct RunOptions {
     ///
     /// Default value: [`DEFAULT_COMPLETE_LIMIT`] (2²⁷ images, 512 MiB).
     pub complete_limit: usize,
+    /// How the corresponded outlines, their Procrustes analysis and the semilandmarks are made
+    /// from the final maps ([`RunResult::morphometrics`]).
+    ///
+    /// Default value: [`MorphometricsOptions::default`].
+    pub morphometrics: MorphometricsOptions,
 }
 
 /// The default [`RunOptions::complete_limit`]: 2²⁷ point images (512 MiB), e.g. 700 shapes
@@ -54,6 +64,7 @@ impl Default for RunOptions {
             neighbors: None,
             improve: ImproveOptions::default(),
             complete_limit: DEFAULT_COMPLETE_LIMIT,
+            morphometrics: MorphometricsOptions::default(),
         }
     }
 }
@@ -83,12 +94,18 @@ impl RunOptions {
         self
     }
 
+    /// Sets [`RunOptions::morphometrics`].
+    pub fn with_morphometrics(mut self, value: MorphometricsOptions) -> Self {
+        self.morphometrics = value;
+        self
+    }
+
     /// Checks the values are usable.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`] or
-    /// [`ImproveOptions::validate`], or fewer than 2 neighbours (a graph needs triangles for
-    /// the LP to see anything).
+    /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`],
+    /// [`ImproveOptions::validate`] or [`MorphometricsOptions::validate`], or fewer than 2
+    /// neighbours (a graph needs triangles for the LP to see anything).
     pub fn validate(&self) -> Result<()> {
         if let Some(k) = self.neighbors.filter(|&k| k < 2) {
             return Err(Error::InvalidOption {
@@ -97,7 +114,26 @@ impl RunOptions {
             });
         }
         self.align.validate()?;
+        self.morphometrics.validate()?;
         self.improve.validate()
+    }
+
+    /// The index of [`MorphometricsOptions::reference`] among `shapes`, `None` for the medoid.
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] when no shape has that name.
+    fn reference(&self, shapes: &[PreparedShape]) -> Result<Option<usize>> {
+        let Some(name) = &self.morphometrics.reference else {
+            return Ok(None);
+        };
+        shapes
+            .iter()
+            .position(|s| &s.name == name)
+            .map(Some)
+            .ok_or_else(|| Error::InvalidOption {
+                option: "MorphometricsOptions::reference",
+                reason: format!("no shape named {name:?}"),
+            })
     }
 }
 
@@ -147,6 +183,8 @@ pub struct RunResult {
     /// the one chosen and every candidate's score); `None` for maps given from elsewhere
     /// ([`run_on_maps`] alone).
     pub front_end: Option<FrontEnd>,
+    /// [`RunResult::morphometrics`], once computed.
+    morphometrics: OnceLock<Morphometrics>,
 }
 
 impl RunResult {
@@ -165,6 +203,93 @@ impl RunResult {
     pub fn names(&self) -> Vec<String> {
         self.shapes.iter().map(|s| s.name.clone()).collect()
     }
+
+    /// The final map from shape `i` to shape `j`: borrowed from [`RunResult::final_maps`], or
+    /// composed along its path when a sparse graph's maps were not all kept
+    /// ([`Improvement::final_map`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidMaps`] when the pair has no final map.
+    pub fn final_map(&self, i: usize, j: usize) -> Result<Cow<'_, ContourMap>> {
+        match self.final_maps().get(i, j) {
+            Some(map) => Ok(Cow::Borrowed(map)),
+            None => self.improvement.final_map(i, j).map(Cow::Owned),
+        }
+    }
+
+    /// The shapes' points, in shape order.
+    fn points(&self) -> Vec<&[Point2<f64>]> {
+        self.shapes
+            .iter()
+            .map(|s| s.shape.points.as_slice())
+            .collect()
+    }
+
+    /// Every shape in one reference shape's point order through the final maps (the reference
+    /// of [`MorphometricsOptions::reference`], else the medoid, [`Corresponded::medoid`]) and
+    /// the generalized Procrustes analysis and PCA of those configurations
+    /// ([`Corresponded::procrustes`]); computed on the first call and kept.
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] for a reference that is no shape's name; [`Error::InvalidMaps`]
+    /// when a final map is missing.
+    pub fn morphometrics(&self) -> Result<&Morphometrics> {
+        if let Some(done) = self.morphometrics.get() {
+            return Ok(done);
+        }
+        let reference = self.options.reference(&self.shapes)?;
+        let map = |i: usize, j: usize| self.final_map(i, j);
+        let corresponded = Corresponded::from_final_maps(&self.points(), reference, &map)?;
+        let procrustes = corresponded.procrustes();
+        let _ = self.morphometrics.set(Morphometrics {
+            corresponded,
+            procrustes,
+        });
+        Ok(self.morphometrics.get().expect("just set"))
+    }
+
+    /// [`RunResult::morphometrics`]' corresponded outlines.
+    ///
+    /// # Errors
+    /// As [`RunResult::morphometrics`].
+    pub fn corresponded(&self) -> Result<&Corresponded> {
+        Ok(&self.morphometrics()?.corresponded)
+    }
+
+    /// [`RunResult::morphometrics`]' Procrustes analysis.
+    ///
+    /// # Errors
+    /// As [`RunResult::morphometrics`].
+    pub fn procrustes(&self) -> Result<&Procrustes> {
+        Ok(&self.morphometrics()?.procrustes)
+    }
+
+    /// Part labels for the shapes without them, by majority over the labelled shapes through
+    /// the final maps ([`propagate_labels`]); empty when every shape or none is labelled.
+    ///
+    /// # Errors
+    /// [`Error::InvalidMaps`] when a final map is missing.
+    pub fn transferred_labels(&self) -> Result<Vec<TransferredLabels>> {
+        let labels: Vec<Option<&[u32]>> = self
+            .shapes
+            .iter()
+            .map(|s| s.truth.labels.as_deref())
+            .collect();
+        let sizes: Vec<usize> = self.shapes.iter().map(|s| s.shape.len()).collect();
+        propagate_labels(&labels, &sizes, &|i, j| self.final_map(i, j))
+    }
+
+    /// Landmarks for the shapes that lack some, at the median of their images from the shapes
+    /// that carry them ([`propagate_landmarks`]); empty when every shape carries every
+    /// landmark.
+    ///
+    /// # Errors
+    /// [`Error::InvalidMaps`] when a final map is missing.
+    pub fn transferred_landmarks(&self) -> Result<Vec<TransferredLandmark>> {
+        let landmarks: Vec<&std::collections::BTreeMap<String, u32>> =
+            self.shapes.iter().map(|s| &s.truth.landmarks).collect();
+        propagate_landmarks(&landmarks, &self.metrics, &|i, j| self.final_map(i, j))
+    }
 }
 
 /// Runs the whole method on a collection: prepare, match, improve, evaluate.
@@ -179,6 +304,7 @@ pub fn run(
     options.validate()?;
     let start = Instant::now();
     let mut prepared = prepare(collection, &options.align);
+    options.reference(&prepared.shapes)?;
     let prepare_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let pairs = neighbor_pairs(&prepared.shapes, options.neighbors);
@@ -244,6 +370,7 @@ pub fn run_on_maps(
         shapes,
         label_names,
     } = prepared;
+    options.reference(&shapes)?;
     let metrics: Vec<Metric> = shapes
         .iter()
         .map(|s| Metric::Uniform { len: s.shape.len() })
@@ -302,6 +429,7 @@ pub fn run_on_maps(
         timings,
         options: options.clone(),
         front_end: None,
+        morphometrics: OnceLock::new(),
     })
 }
 

@@ -4,6 +4,7 @@ use super::axes::nice_range;
 use super::canvas::Image;
 use super::graph::UsageGraph;
 use super::matrix::MatrixChart;
+use super::morpho::{OutlinesChart, ScatterChart, ScatterPoint};
 use super::palette::{self, FINAL, INITIAL};
 use super::plot::{cumulative, stack_image, stack_svg, LineChart, Series};
 use crate::eval::{Accuracy, Stats};
@@ -19,6 +20,10 @@ pub enum Figure {
     Matrix(MatrixChart, u32, u32),
     /// A drawing of the usage graph.
     Graph(UsageGraph, u32, u32),
+    /// Outlines superimposed with their mean.
+    Outlines(OutlinesChart, u32, u32),
+    /// A scatter plot.
+    Scatter(ScatterChart, u32, u32),
 }
 
 impl Figure {
@@ -28,6 +33,8 @@ impl Figure {
             Figure::Lines(charts, w, h) => stack_image(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_image(*w, *h),
             Figure::Graph(graph, w, h) => graph.to_image(*w, *h),
+            Figure::Outlines(chart, w, h) => chart.to_image(*w, *h),
+            Figure::Scatter(chart, w, h) => chart.to_image(*w, *h),
         }
     }
 
@@ -37,6 +44,8 @@ impl Figure {
             Figure::Lines(charts, w, h) => stack_svg(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_svg(*w, *h),
             Figure::Graph(graph, w, h) => graph.to_svg(*w, *h),
+            Figure::Outlines(chart, w, h) => chart.to_svg(*w, *h),
+            Figure::Scatter(chart, w, h) => chart.to_svg(*w, *h),
         }
     }
 }
@@ -304,5 +313,81 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
         "iterations",
         Figure::Lines(vec![objective, quality], LINE_SIZE.0, 640),
     ));
+    out.extend(morphometric_figures(result));
+    out
+}
+
+/// The size of the morphometric plots in pixels.
+const MORPHO_SIZE: (u32, u32) = (640, 600);
+
+/// The aligned outlines with their mean (`procrustes`) and the PC1–PC2 scores (`pca`),
+/// coloured by class where the shapes have classes; none when the run's morphometrics cannot be
+/// computed (final maps missing), and no scatter with fewer than two components.
+fn morphometric_figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
+    let Ok(morphometrics) = result.morphometrics() else {
+        return Vec::new();
+    };
+    let (corresponded, fit) = (&morphometrics.corresponded, &morphometrics.procrustes);
+    let mut classes: Vec<&str> = result
+        .shapes
+        .iter()
+        .filter_map(|s| s.class.as_deref())
+        .collect();
+    classes.sort_unstable();
+    classes.dedup();
+    let color = |k: usize| match result.shapes[k].class.as_deref() {
+        Some(class) => palette::category(classes.binary_search(&class).unwrap_or(0)),
+        None => palette::FINAL,
+    };
+    let legend: Vec<(String, palette::Color)> = classes
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (c.to_string(), palette::category(k)))
+        .collect();
+    let reference = &result.shapes[corresponded.reference];
+    let marks: Vec<usize> = reference
+        .truth
+        .landmarks
+        .values()
+        .map(|&p| p as usize)
+        .collect();
+    let mut outlines = OutlinesChart::new(format!(
+        "{} outlines after Procrustes alignment, and their mean (reference {})",
+        result.shapes.len(),
+        reference.name
+    ))
+    .with_mean(fit.mean.clone(), marks)
+    .with_legend(legend.clone());
+    for (k, aligned) in fit.aligned.iter().enumerate() {
+        outlines = outlines.with_outline(aligned.clone(), color(k));
+    }
+    let mut out = vec![(
+        "procrustes",
+        Figure::Outlines(outlines, MORPHO_SIZE.0, MORPHO_SIZE.1),
+    )];
+    let pca = &fit.pca;
+    if pca.variance.len() >= 2 {
+        let share = |k: usize| 100.0 * pca.variance[k] / pca.total_variance.max(f64::MIN_POSITIVE);
+        let mut chart = ScatterChart::new(
+            "Principal components of the Procrustes coordinates",
+            format!("PC1 ({:.1}% of the variance)", share(0)),
+            format!("PC2 ({:.1}%)", share(1)),
+        )
+        .with_legend(legend);
+        let named = result.shapes.len() <= 40;
+        for (k, scores) in pca.scores.iter().enumerate() {
+            chart = chart.with_point(ScatterPoint {
+                x: scores[0],
+                y: scores[1],
+                color: color(k),
+                label: if named {
+                    result.shapes[k].name.clone()
+                } else {
+                    String::new()
+                },
+            });
+        }
+        out.push(("pca", Figure::Scatter(chart, MORPHO_SIZE.0, MORPHO_SIZE.1)));
+    }
     out
 }

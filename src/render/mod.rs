@@ -18,6 +18,8 @@
 //! | `plots/usage.{png,svg}` | how many final maps use each original map |
 //! | `plots/usage_graph.{png,svg}` | the most-used original maps as a graph, shapes in seriated order ([`UsageGraph`]) |
 //! | `plots/iterations.{png,svg}` | LP objective, consistency and mean errors per iteration |
+//! | `plots/procrustes.{png,svg}` | the outlines in the reference's point order after Procrustes alignment, and their mean |
+//! | `plots/pca.{png,svg}` | each shape's scores on the first two principal components, coloured by class |
 //! | `transfer/SOURCE__TARGET.png` | label transfer for the chosen pairs ([`transfer`]) |
 //! | `report.html` | all of the above with the summary, iteration and pair tables |
 //!
@@ -41,6 +43,7 @@ mod canvas;
 mod figures;
 pub mod graph;
 mod matrix;
+mod morpho;
 mod outline;
 mod palette;
 mod plot;
@@ -55,6 +58,7 @@ pub use canvas::{Image, BACKGROUND};
 pub use figures::{figures, Figure};
 pub use graph::{GraphLayout, UsageGraph};
 pub use matrix::MatrixChart;
+pub use morpho::{OutlinesChart, ScatterChart, ScatterPoint};
 pub use outline::{thumbnail, Placement};
 pub use palette::{category, hue, viridis, Color, FINAL, INITIAL, OKABE_ITO};
 pub use plot::{cumulative, stack_image, stack_svg, LineChart, Series};
