@@ -164,17 +164,18 @@ pub fn parse_tps(text: &str, path: &Path) -> Result<Vec<TpsSpecimen>> {
                             format!("{key}={c}: the file ends before the curve's POINTS="),
                         ));
                     };
-                    let p =
-                        match key_value(pcontent) {
-                            Some((k, v)) if k == "POINTS" => count(pline, "POINTS", v)?,
-                            _ => return Err(Error::input_at(
+                    let p = match key_value(pcontent) {
+                        Some((k, v)) if k == "POINTS" => count(pline, "POINTS", v)?,
+                        _ => {
+                            return Err(Error::input_at(
                                 path,
                                 pline,
                                 format!(
                                     "expected POINTS= for a curve of {key}={c}, found {pcontent:?}"
                                 ),
-                            )),
-                        };
+                            ))
+                        }
+                    };
                     at += 1;
                     let curve = points(&mut at, p, "POINTS=", pline)?;
                     specimens.last_mut().expect("a specimen").curves.push(curve);
