@@ -51,7 +51,12 @@ fn landmark_error(
 }
 
 fn label_error(accuracy: &PairTable<contourmaps::Accuracy>) -> f64 {
-    mean(&accuracy.values().filter_map(|a| a.label).collect::<Vec<_>>())
+    mean(
+        &accuracy
+            .values()
+            .filter_map(|a| a.label)
+            .collect::<Vec<_>>(),
+    )
 }
 
 fn main() {
@@ -71,7 +76,12 @@ fn main() {
                     .map(str::to_string)
                     .collect()
             }
-            "--points" => points = args.next().and_then(|v| v.parse().ok()).expect("--points N"),
+            "--points" => {
+                points = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--points N")
+            }
             "--features" => {
                 features = match args.next().as_deref() {
                     Some("curvature") => Features::Curvature,

@@ -55,7 +55,11 @@ fn propagated(result: &RunResult, sources: &[usize]) -> (f64, f64) {
     let map = |i: usize, j: usize| result.final_map(i, j);
     let mut label_errors = Vec::new();
     for t in propagate_labels(&labels, &sizes, &map).expect("final maps") {
-        let truth = result.shapes[t.shape].truth.labels.as_ref().expect("labelled");
+        let truth = result.shapes[t.shape]
+            .truth
+            .labels
+            .as_ref()
+            .expect("labelled");
         let wrong = t.labels.iter().zip(truth).filter(|(a, b)| a != b).count();
         label_errors.push(wrong as f64 / truth.len() as f64);
     }
@@ -80,7 +84,12 @@ fn main() {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--draws" => draws = args.next().and_then(|v| v.parse().ok()).expect("--draws N"),
-            "--points" => points = args.next().and_then(|v| v.parse().ok()).expect("--points N"),
+            "--points" => {
+                points = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--points N")
+            }
             "--rows" => rows = true,
             _ => collections.push(PathBuf::from(arg)),
         }
@@ -93,8 +102,7 @@ fn main() {
     let mut all: Vec<([f64; 4], [f64; 4])> = Vec::new();
     for (c, dir) in collections.iter().enumerate() {
         let collection = load_collection(dir, &LoadOptions::default()).expect("collection reads");
-        let options =
-            RunOptions::default().with_align(AlignOptions::default().with_points(points));
+        let options = RunOptions::default().with_align(AlignOptions::default().with_points(points));
         let result = run(&collection, &options, &NoProgress).expect("run");
         let last = result.accuracy.last().expect("evaluated");
         let pick = |f: fn(&contourmaps::Accuracy) -> Option<f64>| {

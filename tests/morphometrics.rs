@@ -14,7 +14,7 @@ use std::process::Command;
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/tps")
+        .join("data/tps")
         .join(name)
 }
 
