@@ -339,6 +339,17 @@ fn anchors_out_of_order_name_both_files() {
         !ok && stderr.contains("invalid --reference: no shape named \"star9\""),
         "{stderr}"
     );
+    // The elastic refinement would move the anchors: refused, in flags.
+    let (ok, stderr) = run(
+        &input,
+        &tmp.path().join("z"),
+        &["--anchors", "a", "--refine", "elastic"],
+    );
+    assert!(
+        !ok && stderr.contains("invalid --refine: the elastic refinement moves every point")
+            && stderr.contains("cannot be combined with --anchors"),
+        "{stderr}"
+    );
 }
 
 #[test]
