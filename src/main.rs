@@ -9,7 +9,8 @@ use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg
 use contourmaps::{
     check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
     shapes_from_points, write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions,
-    MapCollection, Method, Metric, Prepared, Progress, Refine, RunOptions, RunResult, Staging,
+    MapCollection, Method, Metric, MorphometricsOptions, Prepared, Progress, Refine, RunOptions,
+    RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -72,6 +73,11 @@ struct InputArgs {
     /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
     #[arg(long, default_value_t = AlignOptions::default().step_penalty)]
     step_penalty: f64,
+    /// Landmarks (of NAME.landmarks.csv) that are fixed correspondences: between two shapes
+    /// that share some, the maps send each onto its counterpart exactly. The landmark error
+    /// is then measured on the other landmarks.
+    #[arg(long, value_name = "NAME[,NAME...]", value_delimiter = ',')]
+    anchors: Vec<String>,
     /// Match each shape only with its K nearest neighbours (by a Fourier descriptor of its
     /// outline) and optimize that sparse map graph; every other pair gets the composition
     /// along its shortest path. For collections of hundreds of shapes or more.
@@ -172,6 +178,22 @@ struct OutputArgs {
     /// any LP solver and check against iterations.csv's lp_objective.
     #[arg(long)]
     export_lp: bool,
+    /// The shape whose point order corresponded/ and semilandmarks.tps use (default: the
+    /// medoid under the final maps).
+    #[arg(long, value_name = "NAME")]
+    reference: Option<String>,
+    /// Semilandmarks per shape in semilandmarks.tps, after the anchors: evenly spaced along the
+    /// reference's outline, carried to each shape by its final map (at most --points).
+    #[arg(long, value_name = "K", default_value_t = MorphometricsOptions::default().tps_points)]
+    tps_points: usize,
+}
+
+impl OutputArgs {
+    fn morphometrics(&self) -> MorphometricsOptions {
+        MorphometricsOptions::default()
+            .with_reference(self.reference.clone())
+            .with_tps_points(self.tps_points)
+    }
 }
 
 #[derive(Args)]
@@ -346,6 +368,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_anchors(self.anchors.clone())
             .with_refine(self.refine.refine())
     }
 
@@ -381,10 +404,12 @@ impl InputArgs {
 }
 
 /// The flags that set library options, for error messages in the user's words.
-const FLAGS: [(&str, &str); 12] = [
+const FLAGS: [(&str, &str); 16] = [
     ("AlignOptions::points", "--points"),
     ("AlignOptions::smoothing", "--smoothing"),
     ("AlignOptions::step_penalty", "--step-penalty"),
+    ("AlignOptions::anchors", "--anchors"),
+    ("AlignOptions::refine", "--refine"),
     ("RunOptions::neighbors", "--neighbors"),
     ("ImproveOptions::consistency_threshold", "--threshold"),
     ("ImproveOptions::noise_tolerance", "--noise-tolerance"),
@@ -394,6 +419,8 @@ const FLAGS: [(&str, &str); 12] = [
     ("RenderOptions::pairs", "--pair"),
     ("LoadOptions::recursive", "--recursive"),
     ("LoadOptions::invert", "--invert"),
+    ("MorphometricsOptions::reference", "--reference"),
+    ("MorphometricsOptions::tps_points", "--tps-points"),
 ];
 
 /// `text` with every library option it names replaced by its flag: errors in the user's
@@ -523,16 +550,51 @@ fn finish_run(
         format!("features {}, ", front_end_text(f))
     });
     eprintln!(
-        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}; wrote {}",
+        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}{}; wrote {}",
         count(result.shapes.len(), "shape"),
         result.options.improve.method.name(),
         result.improvement.stop.as_str(),
         count(rows.len() - 1, "round"),
         rows[0].consistency,
         rows.last().expect("one row").consistency,
+        anchors_text(result),
         out.display()
     );
     Ok(())
+}
+
+/// With anchors, what the landmark error is measured on: ", anchors nose: landmark error on
+/// the 5 other landmarks 0.0761 → 0.0035"; empty without.
+fn anchors_text(result: &RunResult) -> String {
+    let anchors = &result.options.align.anchors;
+    if anchors.is_empty() {
+        return String::new();
+    }
+    let mut others: Vec<&String> = result
+        .shapes
+        .iter()
+        .flat_map(|s| s.truth.landmarks.keys())
+        .filter(|name| !anchors.contains(name))
+        .collect();
+    others.sort();
+    others.dedup();
+    let mean = |k: usize| {
+        let values: Vec<f64> = result.accuracy[k]
+            .values()
+            .filter_map(|a| a.landmark)
+            .collect();
+        (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+    };
+    let error = match (mean(0), mean(result.accuracy.len() - 1)) {
+        (Some(a), Some(b)) => format!(" {a:.4} → {b:.4}"),
+        _ => " (none)".to_string(),
+    };
+    format!(
+        ", anchors {}: landmark error on the {} other landmark{}{error}",
+        anchors.join(","),
+        others.len(),
+        if others.len() == 1 { "" } else { "s" },
+    )
 }
 
 /// "multiscale (auto: warp residual curvature 0.021, multiscale 0.013, turning 0.015)", or the
@@ -552,7 +614,11 @@ fn front_end_text(front_end: &FrontEnd) -> String {
 
 fn run(args: &RunArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = args.input.run_options(improve)?;
+    let options = args
+        .input
+        .run_options(improve)?
+        .with_morphometrics(args.output.morphometrics());
+    options.validate()?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }
@@ -601,7 +667,10 @@ fn read_points_and_maps(
 
 fn improve(args: &ImproveArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = RunOptions::default().with_improve(improve);
+    let options = RunOptions::default()
+        .with_improve(improve)
+        .with_morphometrics(args.output.morphometrics());
+    options.validate()?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }

@@ -4,10 +4,12 @@ use super::axes::nice_range;
 use super::canvas::Image;
 use super::graph::UsageGraph;
 use super::matrix::MatrixChart;
+use super::morpho::{OutlinesChart, ScatterChart, ScatterPoint};
 use super::palette::{self, FINAL, INITIAL};
 use super::plot::{cumulative, stack_image, stack_svg, LineChart, Series};
 use crate::eval::{Accuracy, Stats};
 use crate::pipeline::RunResult;
+use crate::Morphometrics;
 use crate::PairTable;
 
 /// A plot ready to draw at its size.
@@ -19,6 +21,10 @@ pub enum Figure {
     Matrix(MatrixChart, u32, u32),
     /// A drawing of the usage graph.
     Graph(UsageGraph, u32, u32),
+    /// Outlines superimposed with their mean.
+    Outlines(OutlinesChart, u32, u32),
+    /// A scatter plot.
+    Scatter(ScatterChart, u32, u32),
 }
 
 impl Figure {
@@ -28,6 +34,8 @@ impl Figure {
             Figure::Lines(charts, w, h) => stack_image(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_image(*w, *h),
             Figure::Graph(graph, w, h) => graph.to_image(*w, *h),
+            Figure::Outlines(chart, w, h) => chart.to_image(*w, *h),
+            Figure::Scatter(chart, w, h) => chart.to_image(*w, *h),
         }
     }
 
@@ -37,6 +45,8 @@ impl Figure {
             Figure::Lines(charts, w, h) => stack_svg(charts, *w, *h),
             Figure::Matrix(chart, w, h) => chart.to_svg(*w, *h),
             Figure::Graph(graph, w, h) => graph.to_svg(*w, *h),
+            Figure::Outlines(chart, w, h) => chart.to_svg(*w, *h),
+            Figure::Scatter(chart, w, h) => chart.to_svg(*w, *h),
         }
     }
 }
@@ -166,6 +176,11 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     out.push(("usage", usage_matrix(result)));
     out.push(("usage_graph", usage_graph(result)));
     out.push(("iterations", iterations(result)));
+    // No morphometric plots when they cannot be computed (final maps missing).
+    if let Ok(morphometrics) = result.morphometrics() {
+        out.push(("procrustes", procrustes_outlines(result, morphometrics)));
+        out.extend(pca_scores(result, morphometrics).map(|f| ("pca", f)));
+    }
     out
 }
 
@@ -358,4 +373,87 @@ fn iterations(result: &RunResult) -> Figure {
     let objective = objective.with_x_range(0.0, x_hi);
     let quality = quality.with_x_range(0.0, x_hi);
     Figure::Lines(vec![objective, quality], LINE_SIZE.0, 640)
+}
+
+/// The size of the morphometric plots in pixels.
+const MORPHO_SIZE: (u32, u32) = (640, 600);
+
+/// Each shape's colour by class ([`class_numbers`]), [`FINAL`] for all when there are no
+/// classes; and the legend of the classes.
+fn class_colors(result: &RunResult) -> (Vec<palette::Color>, Vec<(String, palette::Color)>) {
+    let numbers = class_numbers(result);
+    let colors = (0..result.shapes.len())
+        .map(|k| match numbers.get(k).copied().flatten() {
+            Some(c) => palette::category(c),
+            None => FINAL,
+        })
+        .collect();
+    let mut classes: Vec<(usize, &str)> = numbers
+        .iter()
+        .zip(&result.shapes)
+        .filter_map(|(c, s)| Some(((*c)?, s.class.as_deref()?)))
+        .collect();
+    classes.sort_unstable();
+    classes.dedup();
+    let legend = classes
+        .into_iter()
+        .map(|(c, name)| (name.to_string(), palette::category(c)))
+        .collect();
+    (colors, legend)
+}
+
+/// The aligned outlines of `corresponded/aligned.csv`, coloured by class, with their mean and
+/// the reference's landmarks on it.
+fn procrustes_outlines(result: &RunResult, morphometrics: &Morphometrics) -> Figure {
+    let (corresponded, fit) = (&morphometrics.corresponded, &morphometrics.procrustes);
+    let (colors, legend) = class_colors(result);
+    let reference = &result.shapes[corresponded.reference];
+    let marks: Vec<usize> = reference
+        .truth
+        .landmarks
+        .values()
+        .map(|&p| p as usize)
+        .collect();
+    let mut outlines = OutlinesChart::new(format!(
+        "{} outlines after Procrustes alignment, and their mean (reference {})",
+        result.shapes.len(),
+        reference.name
+    ))
+    .with_mean(fit.mean.clone(), marks)
+    .with_legend(legend);
+    for (aligned, &color) in fit.aligned.iter().zip(&colors) {
+        outlines = outlines.with_outline(aligned.clone(), color);
+    }
+    Figure::Outlines(outlines, MORPHO_SIZE.0, MORPHO_SIZE.1)
+}
+
+/// Each shape's PC1 and PC2 scores, coloured by class, named up to 40 shapes; none with fewer
+/// than two components.
+fn pca_scores(result: &RunResult, morphometrics: &Morphometrics) -> Option<Figure> {
+    let pca = &morphometrics.procrustes.pca;
+    if pca.variance.len() < 2 {
+        return None;
+    }
+    let (colors, legend) = class_colors(result);
+    let share = |k: usize| 100.0 * pca.variance[k] / pca.total_variance.max(f64::MIN_POSITIVE);
+    let mut chart = ScatterChart::new(
+        "Principal components of the Procrustes coordinates",
+        format!("PC1 ({:.1}% of the variance)", share(0)),
+        format!("PC2 ({:.1}%)", share(1)),
+    )
+    .with_legend(legend);
+    let named = result.shapes.len() <= 40;
+    for (k, scores) in pca.scores.iter().enumerate() {
+        chart = chart.with_point(ScatterPoint {
+            x: scores[0],
+            y: scores[1],
+            color: colors[k],
+            label: if named {
+                result.shapes[k].name.clone()
+            } else {
+                String::new()
+            },
+        });
+    }
+    Some(Figure::Scatter(chart, MORPHO_SIZE.0, MORPHO_SIZE.1))
 }
