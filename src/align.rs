@@ -49,6 +49,14 @@ pub struct AlignOptions {
     ///
     /// Default value: false.
     pub reflections: bool,
+    /// Landmark names (as in `NAME.landmarks.csv`) that are fixed correspondences: between two
+    /// shapes that both carry some of them, the warping path passes through each shared pair,
+    /// so every anchor is mapped exactly onto its counterpart ([`crate::dtw::align_anchored`]);
+    /// pairs that share none are aligned as without anchors. Used by [`crate::match_pairs`] and
+    /// [`crate::run`], where shapes carry landmarks; [`align`] has none, so it ignores them.
+    ///
+    /// Default value: none.
+    pub anchors: Vec<String>,
     /// How each pair's DTW maps are refined once the front end is chosen:
     /// [`Refine::Elastic`] moves every point to where the outlines' own shape puts it (the
     /// square-root-velocity distance after the best rotation, in a band around the DTW path;
@@ -70,6 +78,7 @@ impl Default for AlignOptions {
             features: Features::default(),
             step_penalty: DEFAULT_STEP_PENALTY,
             reflections: false,
+            anchors: Vec::new(),
             refine: Refine::default(),
             elastic: ElasticOptions::default(),
         }
@@ -107,6 +116,12 @@ impl AlignOptions {
         self
     }
 
+    /// Sets [`AlignOptions::anchors`].
+    pub fn with_anchors(mut self, value: Vec<String>) -> Self {
+        self.anchors = value;
+        self
+    }
+
     /// Sets [`AlignOptions::refine`].
     pub fn with_refine(mut self, value: Refine) -> Self {
         self.refine = value;
@@ -123,9 +138,27 @@ impl AlignOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], a
-    /// negative or infinite step penalty, or elastic settings that fail
-    /// [`ElasticOptions::validate`].
+    /// negative or infinite step penalty, an anchor name that is empty, holds a comma or is
+    /// given twice, anchors under [`Refine::Elastic`] (the refinement would move them), or
+    /// elastic settings that fail [`ElasticOptions::validate`].
     pub fn validate(&self) -> Result<()> {
+        for (k, name) in self.anchors.iter().enumerate() {
+            let problem = if name.trim().is_empty() {
+                Some("an anchor name is empty".to_string())
+            } else if name.contains(',') {
+                Some(format!("anchor name {name:?} holds a comma"))
+            } else if self.anchors[..k].contains(name) {
+                Some(format!("anchor {name:?} is given twice"))
+            } else {
+                None
+            };
+            if let Some(reason) = problem {
+                return Err(Error::InvalidOption {
+                    option: "AlignOptions::anchors",
+                    reason,
+                });
+            }
+        }
         if !(MIN_POINTS..=MAX_POINTS).contains(&self.points) {
             return Err(Error::InvalidOption {
                 option: "AlignOptions::points",
@@ -142,6 +175,17 @@ impl AlignOptions {
             return Err(Error::InvalidOption {
                 option: "AlignOptions::smoothing",
                 reason: format!("{} is outside 0..=0.25", self.smoothing),
+            });
+        }
+        if !self.anchors.is_empty() && self.refine != Refine::None {
+            // The refinement moves every point, anchors included: the anchors would no longer
+            // be exact.
+            return Err(Error::InvalidOption {
+                option: "AlignOptions::refine",
+                reason: "the elastic refinement moves every point, anchors included, so it \
+                         cannot be combined with AlignOptions::anchors; refine none keeps them \
+                         exact"
+                    .into(),
             });
         }
         self.elastic.validate()

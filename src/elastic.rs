@@ -683,7 +683,7 @@ fn rotation_field(
         .collect()
 }
 
-/// Refines one pair's DTW maps elastically (see the [module documentation](self)).
+/// Refines one pair's DTW maps elastically (the method: `docs/elastic.md`).
 ///
 /// # Arguments
 /// * `a`, `b` — the two outlines' points (closed, any lengths N, M ≥ 3; the pipeline's are
@@ -697,7 +697,9 @@ fn rotation_field(
 /// orientation or an outline has zero length (then the DTW maps are best kept).
 ///
 /// # Complexity
-/// See the [module documentation](self#complexity).
+/// Per pass O(N · W) time and memory for a band of W cells per row (W about
+/// 2 · ⌈band · M⌉ + 1), times [`ElasticOptions::alternations`]: O(alternations · band · N · M)
+/// at a fixed band fraction (figures in docs/elastic.md).
 pub fn refine_pair(
     a: &[Point2<f64>],
     b: &[Point2<f64>],

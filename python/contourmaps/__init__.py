@@ -201,7 +201,11 @@ def _landmarks(values: Any, names: List[str]) -> List[Any]:
 
 
 def _align_args(points: Any, smoothing: Any, features: Any, step_penalty: Any,
-                reflections: Any, refine: Any = "none") -> Dict[str, Any]:
+                reflections: Any, refine: Any = "none", anchors: Any = ()) -> Dict[str, Any]:
+    if isinstance(anchors, str):
+        anchors = anchors.split(",") if anchors else []
+    if not all(isinstance(a, str) for a in anchors):
+        raise Error(f"invalid anchors: {anchors!r} is not a list of landmark names")
     return {
         "points": _count(points, "points"),
         "smoothing": _number(smoothing, "smoothing"),
@@ -209,7 +213,14 @@ def _align_args(points: Any, smoothing: Any, features: Any, step_penalty: Any,
         "step_penalty": _number(step_penalty, "step_penalty"),
         "reflections": bool(reflections),
         "refine": _choice(refine, "refine"),
+        "anchors": list(anchors),
     }
+
+
+def _morphometrics(reference: Any, tps_points: Any) -> Tuple[Optional[str], int]:
+    if reference is not None and not isinstance(reference, str):
+        raise Error(f"invalid reference: {reference!r} is not a shape name")
+    return reference, _count(tps_points, "tps_points")
 
 
 def _improve_args(method: Any, max_iter: Any, threshold: Any, noise_tolerance: Any,
@@ -611,10 +622,11 @@ class Collection:
 
     def run(self, *, points: int = 256, smoothing: float = 0.01, features: str = "auto",
             step_penalty: float = 2.0, reflections: bool = False, refine: str = "none",
-            neighbors: Optional[int] = None, method: str = "lp", max_iter: int = 10,
-            threshold: float = 1e-3, noise_tolerance: float = 3.0,
+            anchors: Sequence[str] = (), neighbors: Optional[int] = None, method: str = "lp",
+            max_iter: int = 10, threshold: float = 1e-3, noise_tolerance: float = 3.0,
             stall_tolerance: float = 1e-3, lp_solver: str = "native",
             lp_generate: bool = False, noise_floor: Optional[float] = None,
+            reference: Optional[str] = None, tps_points: int = 64,
             threads: Optional[int] = None) -> Result:
         """Run the whole method: resample, match every pair (or a neighbour graph), improve
         the maps by Algorithm 1, evaluate against labels and landmarks.
@@ -634,6 +646,9 @@ class Collection:
             refine: ``"none"`` or ``"elastic"``: refine each pair's DTW maps once the front
                 end is chosen (see :func:`align`; ``pairs`` gains ``elastic_cost`` and
                 ``refined``).
+            anchors: landmark names (of the shapes' landmarks) that are fixed
+                correspondences: between two shapes that share some, the maps send each onto
+                its counterpart exactly (``--anchors``).
             neighbors: match each shape only with its K nearest neighbours and optimize that
                 sparse graph (None: every pair, as the paper).
             method: ``"lp"`` (the paper's Algorithm 1), ``"lp-consensus"``, ``"cycle-sum"``,
@@ -646,6 +661,9 @@ class Collection:
             lp_solver: ``"native"``, ``"clarabel"`` or ``"microlp"``.
             lp_generate: solve the LP by constraint generation.
             noise_floor: subtract this quantile of the triangle costs before the LP.
+            reference: the shape whose point order ``corresponded/`` puts the others in (None:
+                the medoid under the final maps; ``--reference``).
+            tps_points: semilandmarks per shape in ``semilandmarks.tps`` (``--tps-points``).
             threads: worker threads (None: one per core); results do not depend on it.
 
         Returns:
@@ -655,11 +673,13 @@ class Collection:
             Error: an option out of range (named by its keyword).
             KeyboardInterrupt: Ctrl-C, within a pair's alignment or a round's LP.
         """
-        align = _align_args(points, smoothing, features, step_penalty, reflections, refine)
+        align = _align_args(points, smoothing, features, step_penalty, reflections, refine,
+                            anchors)
         improve = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
                                 lp_solver, lp_generate, noise_floor)
         native = self._native.run(align, _count(neighbors, "neighbors", optional=True),
-                                  improve, _threads(threads))
+                                  improve, _morphometrics(reference, tps_points),
+                                  _threads(threads))
         return Result(native)
 
 
@@ -672,6 +692,7 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
             threshold: float = 1e-3, noise_tolerance: float = 3.0,
             stall_tolerance: float = 1e-3, lp_solver: str = "native",
             lp_generate: bool = False, noise_floor: Optional[float] = None,
+            reference: Optional[str] = None, tps_points: int = 64,
             threads: Optional[int] = None) -> Result:
     """Improve maps from any method by Algorithm 1 (``contourmaps improve``).
 
@@ -690,7 +711,8 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
         labels, landmarks: ground truth per shape in the points' coordinates, as for
             :class:`Collection`, to evaluate the maps before and after.
         method, max_iter, threshold, noise_tolerance, stall_tolerance, lp_solver,
-            lp_generate, noise_floor, threads: as for :meth:`Collection.run`.
+            lp_generate, noise_floor, reference, tps_points, threads: as for
+            :meth:`Collection.run`.
 
     Returns:
         Result.
@@ -708,7 +730,8 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
     options = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
                             lp_solver, lp_generate, noise_floor)
     native = _native.improve(points, maps, costs, names, _labels(labels, names),
-                             _landmarks(landmarks, names), options, _threads(threads))
+                             _landmarks(landmarks, names), options,
+                             _morphometrics(reference, tps_points), _threads(threads))
     return Result(native)
 
 

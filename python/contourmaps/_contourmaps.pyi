@@ -23,6 +23,7 @@ class _AlignArgs(TypedDict):
     step_penalty: float
     reflections: bool
     refine: str
+    anchors: List[str]
 
 class _ImproveArgs(TypedDict):
     method: str
@@ -66,6 +67,7 @@ def improve(
     labels: List[_Labels],
     landmarks: List[_Landmarks],
     options: _ImproveArgs,
+    morphometrics: Tuple[Optional[str], int],
     threads: Optional[int],
 ) -> RunOutput: ...
 def evaluate(
@@ -108,6 +110,7 @@ class Collection:
         align: _AlignArgs,
         neighbors: Optional[int],
         improve: _ImproveArgs,
+        morphometrics: Tuple[Optional[str], int],
         threads: Optional[int],
     ) -> RunOutput: ...
 

@@ -63,6 +63,8 @@ def distributed_run(client: Any, collection: contourmaps.Collection, *, points: 
         timings[name] = now - clock
         clock = now
 
+    if options.pop("anchors", ()):
+        raise ValueError("distributed_run does not take anchors (align_pairs has no landmarks)")
     if options.pop("refine", "none") != "none":
         # A run refines after the front-end choice and keeps each pair's elastic cost for
         # pairs.csv, which improve() does not take: not part of this example.

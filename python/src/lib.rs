@@ -18,8 +18,8 @@ use contourmaps::output::{
 use contourmaps::render::RenderOptions;
 use contourmaps::{
     AlignOptions, Contour, ContourMap, Features, ImproveOptions, InputShape, LoadOptions,
-    MapCollection, Method, PairTable, Prepared, PreparedShape, Progress, Refine, RunOptions,
-    RunResult, Shape, Staging, Truth,
+    MapCollection, Method, MorphometricsOptions, PairTable, Prepared, PreparedShape, Progress,
+    Refine, RunOptions, RunResult, Shape, Staging, Truth,
 };
 use nalgebra::Point2;
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray2};
@@ -45,10 +45,14 @@ const SIGNAL_POLL: Duration = Duration::from_millis(20);
 
 /// The keywords that set library options (`Struct::field`), for errors in a Python user's
 /// words: the Python face's counterpart of the CLI's flag table.
-const KEYWORDS: [(&str, &str); 14] = [
+const KEYWORDS: [(&str, &str); 18] = [
     ("AlignOptions::points", "points"),
     ("AlignOptions::smoothing", "smoothing"),
     ("AlignOptions::step_penalty", "step_penalty"),
+    ("AlignOptions::anchors", "anchors"),
+    ("AlignOptions::refine", "refine"),
+    ("MorphometricsOptions::reference", "reference"),
+    ("MorphometricsOptions::tps_points", "tps_points"),
     ("RunOptions::neighbors", "neighbors"),
     ("ImproveOptions::max_iterations", "max_iter"),
     ("ImproveOptions::consistency_threshold", "threshold"),
@@ -482,6 +486,7 @@ struct AlignArgs {
     step_penalty: f64,
     reflections: bool,
     refine: String,
+    anchors: Vec<String>,
 }
 
 impl AlignArgs {
@@ -492,7 +497,8 @@ impl AlignArgs {
             .with_features(features_of(&self.features)?)
             .with_step_penalty(self.step_penalty)
             .with_reflections(self.reflections)
-            .with_refine(refine_of(&self.refine)?);
+            .with_refine(refine_of(&self.refine)?)
+            .with_anchors(self.anchors.clone());
         options.validate().map_err(py_error)?;
         Ok(options)
     }
@@ -531,6 +537,13 @@ impl ImproveArgs {
     }
 }
 
+/// `(reference, tps_points)` as the library's options.
+fn morphometrics_of((reference, tps_points): (Option<String>, usize)) -> MorphometricsOptions {
+    MorphometricsOptions::default()
+        .with_reference(reference)
+        .with_tps_points(tps_points)
+}
+
 /// The library's defaults for every keyword, so the Python signatures can be checked against
 /// them.
 #[pyfunction]
@@ -555,6 +568,9 @@ fn _defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("lp_generate", improve.lp.generation)?;
     d.set_item("noise_floor", improve.noise_floor)?;
     d.set_item("transfer", render.transfer)?;
+    let morphometrics = MorphometricsOptions::default();
+    d.set_item("reference", morphometrics.reference)?;
+    d.set_item("tps_points", morphometrics.tps_points)?;
     d.set_item("invert", LoadOptions::default().invert)?;
     d.set_item(
         "front_ends",
@@ -851,12 +867,14 @@ impl Collection {
         align: AlignArgs,
         neighbors: Option<usize>,
         improve: ImproveArgs,
+        morphometrics: (Option<String>, usize),
         threads: Option<usize>,
     ) -> PyResult<RunOutput> {
         let options = RunOptions::default()
             .with_align(align.options()?)
             .with_neighbors(neighbors)
-            .with_improve(improve.options()?);
+            .with_improve(improve.options()?)
+            .with_morphometrics(morphometrics_of(morphometrics));
         options.validate().map_err(py_error)?;
         let result = compute(py, threads, |progress| {
             contourmaps::run(&self.inner, &options, progress)
@@ -1175,9 +1193,13 @@ fn improve(
     labels: Vec<Labels<'_>>,
     landmarks: Vec<Landmarks>,
     options: ImproveArgs,
+    morphometrics: (Option<String>, usize),
     threads: Option<usize>,
 ) -> PyResult<RunOutput> {
-    let options = RunOptions::default().with_improve(options.options()?);
+    let options = RunOptions::default()
+        .with_improve(options.options()?)
+        .with_morphometrics(morphometrics_of(morphometrics));
+    options.validate().map_err(py_error)?;
     let prepared = prepared_from_arrays(&points, &names, &labels, &landmarks)?;
     let (n, len) = (prepared.shapes.len(), prepared.shapes[0].shape.len());
     let maps = maps_of(&maps, n, len)?;

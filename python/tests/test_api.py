@@ -38,7 +38,8 @@ def test_run_takes_every_option_of_the_cli_run_command():
     flags = {"skip_bad", "recursive", "invert", "points", "smoothing", "reflections", "refine",
              "features", "step_penalty", "neighbors", "out", "method", "max_iter", "threshold",
              "noise_tolerance", "stall_tolerance", "lp_solver", "lp_generate", "noise_floor",
-             "render", "transfer", "pairs", "export_lp", "threads"}
+             "render", "transfer", "pairs", "export_lp", "threads", "anchors", "reference",
+             "tps_points"}
     assert flags <= run | load | write | {"path"}
 
 

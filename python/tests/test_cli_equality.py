@@ -121,3 +121,23 @@ def test_refine_elastic_equals_the_cli(cli, tmp_path):
                              contourmaps.read(AIRPLANES / "prop_02.svg"), points=64,
                              features="curvature", refine="elastic")
     assert np.array_equal(pair.map_ab, result.initial[i, j]) and pair.elastic_cost > 0
+
+
+def test_anchors_and_morphometrics_options_equal_the_cli(cli, tmp_path):
+    from conftest import run_cli
+
+    out = tmp_path / "anchored"
+    run_cli(cli, "run", str(AIRPLANES), "--out", str(out), "--no-render", "--points", "64",
+            "--features", "curvature", "--anchors", "nose,tail", "--reference", "prop_02",
+            "--tps-points", "16")
+    result = contourmaps.Collection.from_folder(AIRPLANES).run(
+        points=64, features="curvature", anchors=["nose", "tail"], reference="prop_02",
+        tps_points=16)
+    assert np.array_equal(result.final, np.load(out / "maps" / "final.npy"))
+    mine = tmp_path / "mine"
+    result.write(mine, render=False)
+    for path in sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file()):
+        if path.name != "summary.json":
+            assert (mine / path).read_bytes() == (out / path).read_bytes(), path
+    with np.testing.assert_raises_regex(contourmaps.Error, "reference"):
+        contourmaps.Collection.from_folder(AIRPLANES).run(points=16, reference="nobody")
