@@ -3,10 +3,15 @@
 //! configuration, where its errors are and what the LP does with them (docs/quality.md).
 //!
 //! ```text
-//! cargo run --release --example quality -- [--points 256] [--out DIR] [--only NAME,...] COLLECTION...
+//! cargo run --release --example quality -- [--points 256] [--out DIR] [--only NAME,...] [--trust-grid] COLLECTION...
 //! ```
 //!
-//! `--only` runs only the named configurations (as the tables spell them).
+//! `--only` runs only the named configurations (as the tables spell them). `--trust-grid` also
+//! scores the flags of `shapes.csv` under a grid of [`TrustOptions`] on the defaults' runs.
+//!
+//! The flags are scored against the truth: recall is the share of wrong final maps that touch
+//! a flagged shape, precision the share of flagged shapes that have wrong maps (at least a
+//! quarter of their final maps, from and to them, wrong).
 //!
 //! Each COLLECTION is a folder with labels and/or landmarks (`data/airplanes`, `data/morph`,
 //! or the warped MPEG-7 sets of `examples/make_warped.rs`). Prints two markdown tables and
@@ -19,8 +24,8 @@
 use contourmaps::consistency::consensus::disagreements;
 use contourmaps::render::{category, cumulative, LineChart, Series};
 use contourmaps::{
-    load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions, LoadOptions, Method,
-    NoProgress, RunOptions, RunResult,
+    assess_trust, load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions,
+    LoadOptions, Method, NoProgress, RunOptions, RunResult, Trust, TrustOptions,
 };
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -40,14 +45,25 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
     };
     let plain = ImproveOptions::default();
     // The paper's DTW and Algorithm 1: no step penalty, every map rerouted.
-    let paper = plain.clone().with_noise_tolerance(0.0);
-    let floor = plain.clone().with_noise_floor(Some(0.25));
+    let paper = plain
+        .clone()
+        .with_noise_tolerance(0.0)
+        .with_noise_resolution(0.0);
+    // Before the tolerance had a floor in perimeter units (the defaults' behaviour until then).
+    let points_only = plain.clone().with_noise_resolution(0.0);
+    let floor = points_only.clone().with_noise_floor(Some(0.25));
     let curvature = |penalty| align(Features::Curvature, penalty);
     vec![
         ("paper", with(curvature(0.0), paper.clone())),
         (
             "paper + noise floor",
-            with(curvature(0.0), floor.clone().with_noise_tolerance(0.0)),
+            with(
+                curvature(0.0),
+                floor
+                    .clone()
+                    .with_noise_tolerance(0.0)
+                    .with_noise_resolution(0.0),
+            ),
         ),
         ("step penalty 2", with(curvature(2.0), plain.clone())),
         (
@@ -65,6 +81,10 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         (
             "turning + step penalty 2",
             with(align(Features::Turning, 2.0), plain.clone()),
+        ),
+        (
+            "auto, tolerance in points",
+            with(align(Features::Auto, 2.0), points_only.clone()),
         ),
         (
             "auto + step penalty 2",
@@ -268,17 +288,91 @@ fn right_mean(values: &[f64], limit: f64) -> f64 {
     )
 }
 
+/// The flags against the truth on one collection: (wrong final maps, of them touching a
+/// flagged shape, flagged shapes, of them with wrong maps). A shape has wrong maps when at
+/// least a quarter of its final maps, from it and to it, are wrong.
+fn flag_score(result: &RunResult, trust: &Trust, landmarks: bool) -> (usize, usize, usize, usize) {
+    let n = result.shapes.len();
+    let threshold = if landmarks { 0.05 } else { 0.1 };
+    let last = result.accuracy.last().expect("final maps evaluated");
+    let wrong = |i: usize, j: usize| {
+        last.get(i, j)
+            .and_then(|a| error(a, landmarks))
+            .is_some_and(|e| e >= threshold)
+    };
+    let flagged = |i: usize| trust.shapes[i].flagged();
+    let (mut wrong_maps, mut covered) = (0, 0);
+    let mut per_shape = vec![(0usize, 0usize); n];
+    for i in 0..n {
+        for j in (0..n).filter(|&j| j != i && last.get(i, j).is_some()) {
+            let w = wrong(i, j);
+            for k in [i, j] {
+                per_shape[k].0 += w as usize;
+                per_shape[k].1 += 1;
+            }
+            if w {
+                wrong_maps += 1;
+                covered += (flagged(i) || flagged(j)) as usize;
+            }
+        }
+    }
+    let marked = (0..n).filter(|&i| flagged(i)).count();
+    let right = (0..n)
+        .filter(|&i| flagged(i) && 4 * per_shape[i].0 >= per_shape[i].1.max(1))
+        .count();
+    (wrong_maps, covered, marked, right)
+}
+
+/// Recall and precision from summed [`flag_score`]s, "–" where undefined.
+fn recall_precision(s: (usize, usize, usize, usize)) -> (String, String) {
+    let ratio = |a: usize, b: usize| {
+        if b == 0 {
+            "–".to_string()
+        } else {
+            format!("{:.2}", a as f64 / b as f64)
+        }
+    };
+    (ratio(s.1, s.0), ratio(s.3, s.2))
+}
+
+fn add(a: (usize, usize, usize, usize), b: (usize, usize, usize, usize)) -> (usize, usize, usize, usize) {
+    (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3)
+}
+
+/// The trust options a `--trust-grid` run scores besides the defaults.
+fn trust_grid() -> Vec<TrustOptions> {
+    let mut grid = Vec::new();
+    for coarse in [64, 128] {
+        for ratio in [1.02, 1.05, 1.1, 1.2, 1.35] {
+            for share in [0.5, 0.75] {
+                for disagreement in [0.02, 0.03, 0.05] {
+                    grid.push(
+                        TrustOptions::default()
+                            .with_coarse_points(coarse)
+                            .with_second_solution(ratio)
+                            .with_ambiguous_share(share)
+                            .with_disagreement(disagreement),
+                    );
+                }
+            }
+        }
+    }
+    grid
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut points = 256;
     let mut out = PathBuf::from("quality");
     let mut folders = Vec::new();
     let mut only: Option<Vec<String>> = None;
+    let mut grid = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--points" => points = it.next().and_then(|v| v.parse().ok()).expect("--points N"),
             "--out" => out = PathBuf::from(it.next().expect("--out DIR")),
+            "--trust-grid" => grid = true,
             "--only" => {
                 only = Some(
                     it.next()
@@ -311,7 +405,8 @@ fn main() {
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,wrong_part_initial,wrong_part_final,right_mean_initial,\
          right_mean_final,label_error_initial,label_error_final,consistency_initial,\
-         consistency_final,seconds,front_end\n",
+         consistency_final,seconds,front_end,wrong_final_maps,wrong_maps_flagged,\
+         shapes_flagged,flagged_with_wrong_maps\n",
     );
     let mut analysis_csv = String::from(
         "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
@@ -321,6 +416,9 @@ fn main() {
     );
     let mut pooled: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); configs.len()];
     let mut per_config: Vec<Vec<Row>> = (0..configs.len()).map(|_| Vec::new()).collect();
+    let mut flags: Vec<(usize, usize, usize, usize)> = vec![(0, 0, 0, 0); configs.len()];
+    let grid_options = if grid { trust_grid() } else { Vec::new() };
+    let mut grid_scores = vec![(0, 0, 0, 0); grid_options.len()];
     println!("| collection | wrong DTW maps | C_γ median, triangles with 0 / 1 / 2 / 3 wrong edges | LP blame AUC | disagreement AUC | first reroutes better / same / worse |");
     println!("|---|---|---|---|---|---|");
     for folder in &folders {
@@ -384,9 +482,24 @@ fn main() {
                     a.reroutes.2
                 );
             }
+            let score = flag_score(&result, &result.trust, landmarks);
+            flags[c] = add(flags[c], score);
+            if *config == "auto + step penalty 2" {
+                for (k, options) in grid_options.iter().enumerate() {
+                    let trust = assess_trust(
+                        &result.shapes,
+                        &result.initial,
+                        result.final_maps(),
+                        &result.metrics,
+                        result.options.align.step_penalty,
+                        options,
+                    );
+                    grid_scores[k] = add(grid_scores[k], flag_score(&result, &trust, landmarks));
+                }
+            }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
@@ -401,7 +514,11 @@ fn main() {
                 row.consistency.0,
                 row.consistency.1,
                 row.seconds,
-                result.front_end.as_ref().map_or("", |f| f.features.name())
+                result.front_end.as_ref().map_or("", |f| f.features.name()),
+                score.0,
+                score.1,
+                score.2,
+                score.3
             );
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);
@@ -409,16 +526,17 @@ fn main() {
         }
     }
     println!();
-    println!("| configuration | error, DTW maps → final (mean over collections) | part of it from maps ≥ 0.05 | mean error of maps < 0.05 | maps < 0.05 | label error | collections made worse | seconds |");
-    println!("|---|---|---|---|---|---|---|---|");
-    for ((config, _), rows) in configs.iter().zip(&per_config) {
+    println!("| configuration | error, DTW maps → final (mean over collections) | part of it from maps ≥ 0.05 | mean error of maps < 0.05 | maps < 0.05 | label error | collections made worse | seconds | flags: recall, precision (shapes flagged) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (((config, _), rows), score) in configs.iter().zip(&per_config).zip(&flags) {
+        let (recall, precision) = recall_precision(*score);
         let m = |f: &dyn Fn(&Row) -> f64| mean(&rows.iter().map(f).collect::<Vec<_>>());
         let worse = rows
             .iter()
             .filter(|r| mean(&r.errors_final) > 1.02 * mean(&r.errors_initial) + 1e-4)
             .count();
         println!(
-            "| {config} | {:.4} → {:.4} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} |",
+            "| {config} | {:.4} → {:.4} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} | {recall}, {precision} ({}) |",
             m(&|r| mean(&r.errors_initial)),
             m(&|r| mean(&r.errors_final)),
             m(&|r| wrong_part(&r.errors_initial, 0.05)),
@@ -431,7 +549,24 @@ fn main() {
             m(&|r| mean(&r.labels_final)),
             rows.len(),
             m(&|r| r.seconds),
+            score.2,
         );
+    }
+    if grid {
+        println!();
+        println!("| coarse points | second solution | ambiguous share | disagreement | recall | precision | shapes flagged |");
+        println!("|---|---|---|---|---|---|---|");
+        for (options, score) in grid_options.iter().zip(&grid_scores) {
+            let (recall, precision) = recall_precision(*score);
+            println!(
+                "| {} | {} | {} | {} | {recall} | {precision} | {} |",
+                options.coarse_points,
+                options.second_solution,
+                options.ambiguous_share,
+                options.disagreement,
+                score.2
+            );
+        }
     }
     // Curves are cut at the top of the axes (the chart does not clip), and the noise-floor
     // variants, which lie on top of their plain twins, are left out.

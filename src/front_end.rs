@@ -31,7 +31,18 @@ pub struct FrontEnd {
     /// Under [`Features::Auto`], every candidate's score, in [`Features::CANDIDATES`] order;
     /// empty when the front end was given.
     pub candidates: Vec<Candidate>,
+    /// Under [`Features::Auto`], the share of shapes that are *self-ambiguous*: turned to their
+    /// own second solution they match themselves as well as they match the median other shape
+    /// (a half-turn symmetry, or a part like another part). At [`SELF_AMBIGUOUS_SHARE`] or
+    /// more, the warp residual cannot see which of two solutions a map took (a half-turn is a
+    /// rigid motion, which every warp explains), so it does not decide alone: curvature, the
+    /// paper's front end, is kept. 0 when the front end was given.
+    pub self_ambiguous: f64,
 }
+
+/// The share of self-ambiguous shapes ([`FrontEnd::self_ambiguous`]) from which
+/// [`Features::Auto`] keeps curvature whatever the warp residuals say.
+pub const SELF_AMBIGUOUS_SHARE: f64 = 0.5;
 
 /// The front end [`Features::Auto`] keeps: the first candidate (curvature) unless the
 /// lowest-scoring other is below [`SWITCH_MARGIN`] times its score. Ties go to the earlier

@@ -84,6 +84,7 @@ mod progress;
 pub mod render;
 mod resample;
 mod structure;
+mod trust;
 
 pub use align::{align, AlignOptions, PairAlignment};
 pub use collection::MapCollection;
@@ -106,3 +107,6 @@ pub use pipeline::{
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
+pub use trust::{
+    assess_trust, settling_landmark, Flag, CONGRUENT_EXCESS, SecondSolution, ShapeTrust, Trust, TrustOptions,
+};

@@ -118,6 +118,11 @@ struct OptimizeArgs {
     /// Algorithm 1, which reroutes every map along its shortest path).
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
+    /// Also keep a map whose LP cost is within this fraction of the perimeter, the front end's
+    /// resolution, at any point count (0: the tolerance in points alone; with
+    /// --noise-tolerance 0 it gives the paper's Algorithm 1).
+    #[arg(long, default_value_t = 0.02, value_name = "FRACTION")]
+    noise_resolution: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
     stall_tolerance: f64,
@@ -304,6 +309,7 @@ impl OptimizeArgs {
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
             .with_noise_tolerance(self.noise_tolerance)
+            .with_noise_resolution(self.noise_resolution)
             .with_stall_tolerance(self.stall_tolerance)
             .with_lp(
                 LpOptions::default()
@@ -365,6 +371,7 @@ fn flag(option: &str) -> &str {
         "RunOptions::neighbors" => "--neighbors",
         "ImproveOptions::consistency_threshold" => "--threshold",
         "ImproveOptions::noise_tolerance" => "--noise-tolerance",
+        "ImproveOptions::noise_resolution" => "--noise-resolution",
         "ImproveOptions::stall_tolerance" => "--stall-tolerance",
         "ImproveOptions::noise_floor" => "--noise-floor",
         "ImproveOptions::method" => "--method",
@@ -496,18 +503,22 @@ fn finish_run(
     }
     let out = staging.target().to_path_buf();
     staging.commit()?;
+    if let Some(warning) = result.trust.warning() {
+        eprintln!("warning: {warning}");
+    }
     let rows = &result.improvement.iterations;
     let features = result.front_end.as_ref().map_or(String::new(), |f| {
         format!("features {}, ", front_end_text(f))
     });
     eprintln!(
-        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}; wrote {}",
+        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}, {} to check; wrote {}",
         count(result.shapes.len(), "shape"),
         result.options.improve.method.name(),
         result.improvement.stop.as_str(),
         count(rows.len() - 1, "round"),
         rows[0].consistency,
         rows.last().expect("one row").consistency,
+        count(result.trust.flagged_count(), "shape"),
         out.display()
     );
     Ok(())
@@ -525,7 +536,15 @@ fn front_end_text(front_end: &FrontEnd) -> String {
         .iter()
         .map(|c| format!("{} {:.3}", c.features.name(), c.residual))
         .collect();
-    format!("{name} (auto: warp residual {})", scores.join(", "))
+    let twins = if front_end.self_ambiguous >= contourmaps::front_end::SELF_AMBIGUOUS_SHARE {
+        format!(
+            "; kept curvature: {:.0}% of the shapes are their own near twins",
+            100.0 * front_end.self_ambiguous
+        )
+    } else {
+        String::new()
+    };
+    format!("{name} (auto: warp residual {}{twins})", scores.join(", "))
 }
 
 fn run(args: &RunArgs) -> Result<()> {

@@ -113,7 +113,7 @@ fn run_writes_every_file_of_the_contract() {
     assert_eq!(header(&out.join("usage.csv")), "source,target,uses");
     assert_eq!(
         header(&out.join("shapes.csv")),
-        "name,class,source,perimeter,points"
+        "name,class,source,perimeter,points,ambiguity,group,disagreement,flagged,reason"
     );
     let confidence = fs::read_to_string(out.join("confidence.csv")).unwrap();
     assert_eq!(
@@ -566,7 +566,21 @@ fn recursive_reads_class_subfolders_and_writes_shapes_csv() {
     run(&input, &out, &["--recursive", "--no-render"]);
     let table = fs::read_to_string(out.join("shapes.csv")).unwrap();
     let rows: Vec<Vec<&str>> = table.lines().map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows[0], ["name", "class", "source", "perimeter", "points"]);
+    assert_eq!(
+        rows[0],
+        [
+            "name",
+            "class",
+            "source",
+            "perimeter",
+            "points",
+            "ambiguity",
+            "group",
+            "disagreement",
+            "flagged",
+            "reason"
+        ]
+    );
     assert_eq!(rows.len(), 10);
     assert_eq!(&rows[1][..3], ["Bone-01", "Bone", "Bone/Bone-01.csv"]);
     assert_eq!(&rows[9][..3], ["fish-03", "fish", "fish/fish-03.csv"]);

@@ -44,6 +44,19 @@ pub struct ImproveOptions {
     ///
     /// Default value: 3.
     pub noise_tolerance: f64,
+    /// The maps' resolution as a fraction of the perimeter: a map whose LP cost is within it
+    /// also keeps its place, however many points there are. The front end cannot place a point
+    /// more finely than its signal resolves: curvature is smoothed over 1% of the perimeter
+    /// ([`crate::AlignOptions::smoothing`]), and two real outlines differ at that scale, so
+    /// right maps disagree by about twice that whatever the sampling. 3 points is 2.3% of the
+    /// perimeter at 128 points but 1.2% at 256 and 0.6% at 512, so without this floor the finer
+    /// samplings reroute right maps that the coarser keep, and the compositions add up their
+    /// errors (real outlines ended worse than their DTW maps at 256 points and better at 128,
+    /// docs/quality.md). The tolerance is the larger of the two. 0 leaves the tolerance in
+    /// points alone.
+    ///
+    /// Default value: 0.02.
+    pub noise_resolution: f64,
     /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
     /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
     /// outlines, rounds 5 to 10 replaced 100–300 maps each and moved the consistency by 0.03%).
@@ -80,6 +93,7 @@ impl Default for ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
             noise_tolerance: 3.0,
+            noise_resolution: 0.02,
             stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
@@ -108,6 +122,12 @@ impl ImproveOptions {
         self
     }
 
+    /// Sets [`ImproveOptions::noise_resolution`] (a fraction of the perimeter; 0: off).
+    pub fn with_noise_resolution(mut self, value: f64) -> Self {
+        self.noise_resolution = value;
+        self
+    }
+
     /// Sets [`ImproveOptions::stall_tolerance`].
     pub fn with_stall_tolerance(mut self, value: f64) -> Self {
         self.stall_tolerance = value;
@@ -130,7 +150,7 @@ impl ImproveOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for a consistency threshold, noise tolerance or path tolerance
-    /// that is negative or not finite, a stall tolerance outside [0, 1), or a noise floor
+    /// that is negative or not finite, a noise resolution outside [0, 0.5), a stall tolerance outside [0, 1), or a noise floor
     /// outside [0, 1).
     pub fn validate(&self) -> Result<()> {
         let invalid = |option, reason: String| Err(Error::InvalidOption { option, reason });
@@ -145,6 +165,15 @@ impl ImproveOptions {
             return invalid(
                 "ImproveOptions::noise_tolerance",
                 format!("{} is not a number of points ≥ 0", self.noise_tolerance),
+            );
+        }
+        if !(at_least_zero(self.noise_resolution) && self.noise_resolution < 0.5) {
+            return invalid(
+                "ImproveOptions::noise_resolution",
+                format!(
+                    "{} is not a fraction of the perimeter in [0, 0.5)",
+                    self.noise_resolution
+                ),
             );
         }
         if !at_least_zero(self.path_tolerance) {
@@ -397,7 +426,7 @@ fn algorithm1(
     progress: &dyn Progress,
 ) -> Result<Improvement> {
     let n = maps.shape_count();
-    let noise = options.noise_tolerance * point_spacing(maps);
+    let noise = (options.noise_tolerance * point_spacing(maps)).max(options.noise_resolution);
     let keep = (noise > 0.0).then_some(noise);
     let mut current = maps.clone();
     let mut iterations = Vec::new();

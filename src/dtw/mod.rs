@@ -145,6 +145,16 @@ impl CyclicDtw {
         let penalty = self.penalty();
         alignment_for(a, b, shift, penalty, self.linear_table())
     }
+
+    /// The alignment of `a` with rotation `shift` of `b` (taken modulo M), whatever its cost:
+    /// a second solution of [`CyclicDtw::rotation_costs`] traced as a path.
+    ///
+    /// # Complexity
+    /// One linear DTW, O(N · M).
+    pub fn align_at<S: Sample>(&mut self, a: &[S], b: &[S], shift: usize) -> Alignment {
+        let penalty = self.penalty();
+        alignment_for(a, b, shift % b.len().max(1), penalty, self.linear_table())
+    }
 }
 
 /// The first rotation of least cost.

@@ -245,6 +245,21 @@ fn trace(field: &Levels) -> std::result::Result<Contour, String> {
             "the largest foreground region has {size} pixel(s), need at least {MIN_FOREGROUND_PIXELS}"
         ));
     }
+    let border = border_share(&component, w, h);
+    if border >= MAX_BORDER_SHARE {
+        let hint = match field.rule {
+            "light on dark" => "is the shape dark on a light ground? then read it without --invert",
+            "dark on light" => "is the shape light on a dark ground? then read it with --invert",
+            _ => "the opaque pixels reach the border: crop the image or make its ground transparent",
+        };
+        return Err(format!(
+            "the outline runs along the image border ({:.0}% of the border's pixels are \
+             foreground, {}, threshold {:.3}): the ground was taken for the shape; {hint}",
+            100.0 * border,
+            field.rule,
+            field.threshold
+        ));
+    }
     // The padded grid: one background pixel around the image.
     let (pw, ph) = (w + 2, h + 2);
     let mut region = vec![false; pw * ph];
@@ -268,6 +283,23 @@ fn trace(field: &Levels) -> std::result::Result<Contour, String> {
         return Err("the foreground region has no area".into());
     }
     Ok(contour.to_counter_clockwise())
+}
+
+/// A region that covers at least this share of the image's border pixels is the ground, not a
+/// shape: a silhouette may touch the border where it was cropped, but not run along most of it
+/// (light-on-dark images read without `--invert` trace the image frame).
+const MAX_BORDER_SHARE: f64 = 0.5;
+
+/// The share of the image's border pixels that `region` covers.
+fn border_share(region: &[bool], w: usize, h: usize) -> f64 {
+    let border: Vec<usize> = (0..w)
+        .flat_map(|x| [x, (h - 1) * w + x])
+        .chain((1..h.saturating_sub(1)).flat_map(|y| [y * w, y * w + w - 1]))
+        .collect();
+    let mut cells = border;
+    cells.sort_unstable();
+    cells.dedup();
+    cells.iter().filter(|&&k| region[k]).count() as f64 / cells.len().max(1) as f64
 }
 
 /// The largest 8-connected component of `foreground` (first in row-major order on ties).
@@ -532,9 +564,19 @@ mod tests {
                 .all(|(a, e)| (a - e).abs() < 0.02),
             "{b:?}"
         );
-        let c = read(grey(12, 12, light), false).unwrap();
-        let b = bounds(&c);
-        assert!(b[0].abs() < 0.02 && (b[3] - 12.0).abs() < 0.02, "{b:?}");
+        // Read the other way, the dark ground runs along the whole border: refused, with the
+        // flag that would fix it.
+        let e = read(grey(12, 12, light), false).unwrap_err().to_string();
+        assert!(
+            e.contains("t.png") && e.contains("runs along the image border") && e.contains("with --invert"),
+            "{e}"
+        );
+        let dark = |x: u32, y: u32| 255 - light(x, y);
+        let e = read(grey(12, 12, dark), true).unwrap_err().to_string();
+        assert!(e.contains("without --invert"), "{e}");
+        // A shape cropped at one edge still reads.
+        let cropped = |x: u32, y: u32| if x < 6 && (3..9).contains(&y) { 0 } else { 255 };
+        assert!(read(grey(12, 12, cropped), false).is_ok());
         for format in [ImageFormat::Bmp, ImageFormat::Gif, ImageFormat::Jpeg] {
             let img = DynamicImage::ImageRgb8(grey(12, 12, |x, y| 255 - light(x, y)).to_rgb8());
             let c = contour_from_image(&encode(img, format), Path::new("t"), false).unwrap();

@@ -90,18 +90,37 @@ pub(super) fn write_confidence(
 }
 
 /// `shapes.csv`: one row per shape, `name,class,source,perimeter,points` (the class empty
-/// outside a `--recursive` run, the source empty for shapes made in memory).
+/// outside a `--recursive` run, the source empty for shapes made in memory), then what the run
+/// says about it ([`crate::assess_trust`]): `ambiguity` (the share of its alignments with a
+/// second solution), `group` (1 the reference), `disagreement` (its final maps' median
+/// distance to their two-step routes), `flagged` (true: check it) and `reason`.
 pub(super) fn write_shapes(result: &RunResult, staging: &Staging) -> Result<()> {
-    let rows = result.shapes.iter().map(|s| {
+    let rows = result.shapes.iter().zip(&result.trust.shapes).map(|(s, t)| {
         vec![
             s.name.clone(),
             s.class.clone().unwrap_or_default(),
             s.source.display().to_string(),
             s.shape.perimeter.to_string(),
             s.shape.len().to_string(),
+            t.ambiguity.to_string(),
+            t.group.to_string(),
+            t.disagreement.to_string(),
+            t.flagged().to_string(),
+            t.reason.clone(),
         ]
     });
-    let header = ["name", "class", "source", "perimeter", "points"];
+    let header = [
+        "name",
+        "class",
+        "source",
+        "perimeter",
+        "points",
+        "ambiguity",
+        "group",
+        "disagreement",
+        "flagged",
+        "reason",
+    ];
     staging.write("shapes.csv", &csv_bytes(&header, rows)?)
 }
 

@@ -44,6 +44,10 @@ struct Summary<'a> {
     /// The front end the DTW maps came from, and under `--features auto` every candidate's
     /// mean warp residual; null for maps given to `improve`.
     front_end: serde_json::Value,
+    /// How many shapes `shapes.csv` flags for checking (`flagged` true).
+    shapes_to_check: usize,
+    /// What the run warns about the collection (all outlines congruent); empty when nothing.
+    warnings: Vec<String>,
     skipped: &'a [SkippedShape],
     timings: Timings,
 }
@@ -97,6 +101,7 @@ pub(super) fn write_summary(
             "max_iterations": improve.max_iterations,
             "consistency_threshold": improve.consistency_threshold,
             "noise_tolerance": improve.noise_tolerance,
+            "noise_resolution": improve.noise_resolution,
             "stall_tolerance": improve.stall_tolerance,
             "noise_floor": improve.noise_floor,
             "lp_generation": improve.lp.generation,
@@ -107,12 +112,15 @@ pub(super) fn write_summary(
             .map_or(serde_json::Value::Null, |f| {
                 serde_json::json!({
                     "features": f.features.name(),
+                    "self_ambiguous": f.self_ambiguous,
                     "candidates": f.candidates.iter().map(|c| serde_json::json!({
                         "features": c.features.name(),
                         "warp_residual": c.residual,
                     })).collect::<Vec<_>>(),
                 })
             }),
+        shapes_to_check: result.trust.flagged_count(),
+        warnings: result.trust.warning().into_iter().collect(),
         skipped,
         timings: Timings {
             stages: result.timings,

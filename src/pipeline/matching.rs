@@ -3,7 +3,7 @@
 use super::PreparedShape;
 use crate::dtw::{align_pairs, all_pairs, PairwiseMaps};
 use crate::features::{Features, Signal, TurningSample};
-use crate::front_end::{choose, Candidate, FrontEnd};
+use crate::front_end::{choose, Candidate, FrontEnd, SELF_AMBIGUOUS_SHARE};
 use crate::planar_fit::mean_warp_residual;
 use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Result};
 use nalgebra::Point2;
@@ -84,6 +84,7 @@ pub fn match_pairs(
             front_end: FrontEnd {
                 features: options.features,
                 candidates: Vec::new(),
+                self_ambiguous: 0.0,
             },
         }
     } else {
@@ -103,7 +104,16 @@ pub fn match_pairs(
             })
             .collect();
         let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
-        let chosen = choose(&scores);
+        // Where most shapes are their own near twins, the residual cannot see which twin a map
+        // took: curvature's own signals judge the symmetry, and curvature is kept.
+        let curvature: Vec<&Signal> = scored[0].2.iter().collect();
+        let twins = crate::trust::self_ambiguous_signals(&curvature, pairs, options.step_penalty);
+        let self_ambiguous = twins.iter().filter(|&&t| t).count() as f64 / n.max(1) as f64;
+        let chosen = if self_ambiguous >= SELF_AMBIGUOUS_SHARE {
+            Features::CANDIDATES[0]
+        } else {
+            choose(&scores)
+        };
         let at = scores.iter().position(|c| c.features == chosen);
         let (_, maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
         for (shape, signal) in shapes.iter_mut().zip(signals) {
@@ -115,6 +125,7 @@ pub fn match_pairs(
             front_end: FrontEnd {
                 features: chosen,
                 candidates: scores,
+                self_ambiguous,
             },
         }
     };

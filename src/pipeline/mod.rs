@@ -10,6 +10,7 @@ use crate::consistency::{improve, ImproveOptions, Improvement, Method};
 use crate::eval::{evaluate, Accuracy, Truth};
 use crate::front_end::FrontEnd;
 use crate::io::Collection;
+use crate::trust::{assess_trust, Trust, TrustOptions};
 use crate::{AlignOptions, Error, MapCollection, Metric, PairTable, Progress, Result};
 use nalgebra::Point2;
 use std::sync::Mutex;
@@ -41,6 +42,10 @@ pub struct RunOptions {
     ///
     /// Default value: [`DEFAULT_COMPLETE_LIMIT`] (2²⁷ images, 512 MiB).
     pub complete_limit: usize,
+    /// How the shapes to check are found ([`crate::assess_trust`]).
+    ///
+    /// Default value: [`TrustOptions::default`].
+    pub trust: TrustOptions,
 }
 
 /// The default [`RunOptions::complete_limit`]: 2²⁷ point images (512 MiB), e.g. 700 shapes
@@ -54,6 +59,7 @@ impl Default for RunOptions {
             neighbors: None,
             improve: ImproveOptions::default(),
             complete_limit: DEFAULT_COMPLETE_LIMIT,
+            trust: TrustOptions::default(),
         }
     }
 }
@@ -77,6 +83,12 @@ impl RunOptions {
         self
     }
 
+    /// Sets [`RunOptions::trust`].
+    pub fn with_trust(mut self, value: TrustOptions) -> Self {
+        self.trust = value;
+        self
+    }
+
     /// Sets [`RunOptions::complete_limit`].
     pub fn with_complete_limit(mut self, value: usize) -> Self {
         self.complete_limit = value;
@@ -97,6 +109,7 @@ impl RunOptions {
             });
         }
         self.align.validate()?;
+        self.trust.validate()?;
         self.improve.validate()
     }
 }
@@ -146,6 +159,8 @@ pub struct RunResult {
     /// the one chosen and every candidate's score); `None` for maps given from elsewhere
     /// ([`run_on_maps`] alone).
     pub front_end: Option<FrontEnd>,
+    /// Which shapes to check, and why ([`crate::assess_trust`] on the DTW and final maps).
+    pub trust: Trust,
 }
 
 impl RunResult {
@@ -277,6 +292,14 @@ pub fn run_on_maps(
     };
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
     let order = crate::structure::collection_order(&points, &initial);
+    let trust = assess_trust(
+        &shapes,
+        &initial,
+        completed.as_ref().unwrap_or(&improvement.maps),
+        &metrics,
+        options.align.step_penalty,
+        &options.trust,
+    );
     let timings = Timings {
         evaluate: evaluate_seconds,
         optimize: start.elapsed().as_secs_f64() - evaluate_seconds,
@@ -295,6 +318,7 @@ pub fn run_on_maps(
         timings,
         options: options.clone(),
         front_end: None,
+        trust,
     })
 }
 

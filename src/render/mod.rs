@@ -136,7 +136,8 @@ fn change(result: &RunResult, s: usize, t: usize) -> f64 {
 }
 
 /// The (source, target) pairs that get a transfer picture: the `options.transfer` pairs whose
-/// error changed most (see [`transfer`]; ties by source then target name), then
+/// error changed most (see [`transfer`]; ties by source then target name), then one pair onto
+/// each shape flagged for checking ([`crate::Trust`]) that is not yet a target, then
 /// `options.pairs`, without repeats.
 ///
 /// # Errors
@@ -153,11 +154,24 @@ pub fn transfer_pairs(result: &RunResult, options: &RenderOptions) -> Result<Vec
         .collect();
     // Shapes are sorted by name, so index order is name order.
     ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut pairs: Vec<(usize, usize)> = ranked
-        .into_iter()
-        .take(options.transfer)
-        .map(|(_, s, t)| (s, t))
+    // Every flagged shape is shown, as the target of its pair that changed most (or, when
+    // nothing changed, of its first), besides the pairs that changed most.
+    let flagged: Vec<usize> = (0..n)
+        .filter(|&k| result.trust.shapes.get(k).is_some_and(|t| t.flagged()))
         .collect();
+    let mut pairs: Vec<(usize, usize)> = ranked
+        .iter()
+        .take(options.transfer)
+        .map(|&(_, s, t)| (s, t))
+        .collect();
+    for &k in &flagged {
+        if pairs.iter().any(|&(_, t)| t == k) {
+            continue;
+        }
+        if let Some(&(_, s, t)) = ranked.iter().find(|&&(_, _, t)| t == k) {
+            pairs.push((s, t));
+        }
+    }
     let find = |name: &str| {
         result
             .shapes

@@ -275,7 +275,46 @@ fn pairs_table(result: &RunResult, html: &mut String) {
     html.push_str("</tbody></table></div>\n");
 }
 
-/// The report page: summary, collection, plots, transfers, iteration and pair tables.
+/// "N shapes to check", and a table of them with their reasons (`shapes.csv`'s flagged rows).
+fn shapes_to_check(result: &RunResult, html: &mut String) {
+    let flagged: Vec<(usize, &crate::ShapeTrust)> = result
+        .trust
+        .shapes
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.flagged())
+        .collect();
+    let noun = if flagged.len() == 1 { "shape" } else { "shapes" };
+    let _ = writeln!(html, "<h2>{} {noun} to check</h2>", flagged.len());
+    if flagged.is_empty() {
+        html.push_str(
+            "<p>No alignment has a second solution nearly as cheap as its best, and the final \
+             maps agree with their two-step routes.</p>\n",
+        );
+        return;
+    }
+    html.push_str(
+        "<p>Cycle consistency cannot see these: their maps may be consistent and still wrong \
+         (<code>shapes.csv</code> has every shape's row).</p>\n<table><thead><tr><th>shape</th>\
+         <th>ambiguity</th><th>group</th><th>disagreement</th><th>reason</th></tr></thead>\
+         <tbody>\n",
+    );
+    for (i, t) in flagged {
+        let _ = writeln!(
+            html,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&result.shapes[i].name),
+            number(t.ambiguity),
+            t.group,
+            number(t.disagreement),
+            escape(&t.reason)
+        );
+    }
+    html.push_str("</tbody></table>\n");
+}
+
+/// The report page: summary, the shapes to check, collection, plots, transfers, iteration and
+/// pair tables.
 pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture]) -> String {
     let mut html = String::with_capacity(1 << 20);
     html.push_str(
@@ -293,6 +332,7 @@ pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture])
     );
     html.push_str("<h2>Summary</h2>\n");
     summary(result, &mut html);
+    shapes_to_check(result, &mut html);
     html.push_str("<h2>Collection</h2>\n");
     thumbnails(result, &mut html);
     html.push_str("<h2>Plots</h2>\n");

@@ -1,0 +1,700 @@
+//! Which shapes to check: the places where cycle consistency is blind.
+//!
+//! Algorithm 1 makes a collection consistent, and a consistent collection can still be wrong
+//! in a way no cycle shows: a symmetric outline (a bone, an S, an O) can be matched turned by
+//! half to every other shape, and a group of shapes (two propeller planes whose propeller bar
+//! looks like a tailplane) can be matched nose-to-tail to the rest and right to each other.
+//! Both leave every cycle closed. What they do leave is in the DTW itself: the pair's cost over
+//! every rotation ([`CyclicDtw::rotation_costs`]) has a *second solution*, a local minimum far
+//! from the best one that costs almost as little. This module reads that for every aligned
+//! pair and flags three kinds of shapes:
+//!
+//! - **ambiguous**: most of its alignments have a second solution (a symmetry, or a part that
+//!   looks like another part);
+//! - **a group apart**: shapes that match each other unambiguously while every alignment
+//!   between them and the rest of the collection has a second solution: a world in which the
+//!   group is turned against the rest is as consistent as the one the maps settled on (the
+//!   groups are the connected components of the unambiguous alignments; the largest is the
+//!   reference);
+//! - **disagreeing**: its final maps disagree with the collection's two-step routes
+//!   ([`crate::consistency::consensus`]): the optimization left them inconsistent.
+//!
+//! Each flag comes with a reason in plain words. Where a shape has named landmarks, the reason
+//! names the one that the two solutions place furthest apart: pinning it (an anchor) would
+//! settle the ambiguity ([`settling_landmark`]).
+
+use crate::dtw::CyclicDtw;
+use crate::features::Signal;
+use crate::pipeline::PreparedShape;
+use crate::{ContourMap, Error, MapCollection, Metric, PairTable, Result};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// How shapes are judged.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct TrustOptions {
+    /// A pair's alignment is ambiguous when its second solution costs at most this many times
+    /// the best, both less the step penalty's floor (the cost of a perfect diagonal match).
+    ///
+    /// Default value: 1.5.
+    pub second_solution: f64,
+    /// A second solution must start at least this far (a fraction of the outline) from the
+    /// best: nearer local minima are the same match warped a little.
+    ///
+    /// Default value: 0.2.
+    pub far: f64,
+    /// A shape is ambiguous when at least this share of its alignments are.
+    ///
+    /// Default value: 0.5.
+    pub ambiguous_share: f64,
+    /// A shape is disagreeing when the median disagreement of its final maps with their
+    /// two-step routes (a fraction of the outline) is at least this. A wrong map is 0.05 off.
+    ///
+    /// Default value: 0.03.
+    pub disagreement: f64,
+    /// Points the signals are averaged down to for the rotation costs: ambiguity is a coarse
+    /// property, and 64 points make every pair's full rotation profile cost a sixtieth of a
+    /// 256-point alignment.
+    ///
+    /// Default value: 64.
+    pub coarse_points: usize,
+}
+
+impl Default for TrustOptions {
+    fn default() -> Self {
+        TrustOptions {
+            second_solution: 1.5,
+            far: 0.2,
+            ambiguous_share: 0.5,
+            disagreement: 0.03,
+            coarse_points: 64,
+        }
+    }
+}
+
+impl TrustOptions {
+    /// Sets [`TrustOptions::second_solution`].
+    pub fn with_second_solution(mut self, value: f64) -> Self {
+        self.second_solution = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::far`].
+    pub fn with_far(mut self, value: f64) -> Self {
+        self.far = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::ambiguous_share`].
+    pub fn with_ambiguous_share(mut self, value: f64) -> Self {
+        self.ambiguous_share = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::disagreement`].
+    pub fn with_disagreement(mut self, value: f64) -> Self {
+        self.disagreement = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::coarse_points`].
+    pub fn with_coarse_points(mut self, value: usize) -> Self {
+        self.coarse_points = value;
+        self
+    }
+
+    /// Checks the values are usable.
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] for a second-solution factor below 1 or not finite, a far
+    /// distance outside (0, 0.5], a share outside (0, 1], a negative disagreement, or fewer
+    /// than 8 coarse points.
+    pub fn validate(&self) -> Result<()> {
+        let invalid = |option, reason: String| Err(Error::InvalidOption { option, reason });
+        if !(self.second_solution.is_finite() && self.second_solution >= 1.0) {
+            return invalid(
+                "TrustOptions::second_solution",
+                format!("{} is not a factor ≥ 1", self.second_solution),
+            );
+        }
+        if !(self.far > 0.0 && self.far <= 0.5) {
+            return invalid(
+                "TrustOptions::far",
+                format!("{} is not a fraction of the outline in (0, 0.5]", self.far),
+            );
+        }
+        if !(self.ambiguous_share > 0.0 && self.ambiguous_share <= 1.0) {
+            return invalid(
+                "TrustOptions::ambiguous_share",
+                format!("{} is not a share in (0, 1]", self.ambiguous_share),
+            );
+        }
+        if !(self.disagreement.is_finite() && self.disagreement >= 0.0) {
+            return invalid(
+                "TrustOptions::disagreement",
+                format!("{} is not a fraction ≥ 0", self.disagreement),
+            );
+        }
+        if self.coarse_points < 8 {
+            return invalid(
+                "TrustOptions::coarse_points",
+                format!("{} is below 8", self.coarse_points),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Why a shape is flagged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flag {
+    /// Most of its alignments have a second solution.
+    Ambiguous,
+    /// It belongs to a group that matches itself but is ambiguous against the rest.
+    GroupApart,
+    /// Its final maps disagree with the two-step routes.
+    Disagreeing,
+}
+
+/// One pair's second solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SecondSolution {
+    /// Its cost over the best one's, both less the step penalty's floor; infinite when the
+    /// rotation costs have no local minimum far from the best.
+    pub ratio: f64,
+    /// Where it starts relative to the best, as a fraction of the target's outline, in
+    /// [0, 1).
+    pub offset: f64,
+    /// The best alignment's mean cost per point above the step penalty's floor, in the
+    /// signal's units: near 0 for congruent outlines.
+    pub excess: f64,
+}
+
+/// What the run says about one shape.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeTrust {
+    /// The share of its alignments with a second solution within
+    /// [`TrustOptions::second_solution`] of the best.
+    pub ambiguity: f64,
+    /// Its group: the connected component of the unambiguous alignments it belongs to,
+    /// numbered from 1 by size (1 is the largest, the reference).
+    pub group: usize,
+    /// The median, over its final maps from and to it, of their mean distance to the two-step
+    /// routes, as a fraction of the outline.
+    pub disagreement: f64,
+    /// Why it is flagged; empty when it is not.
+    pub flags: Vec<Flag>,
+    /// The flags in plain words, "; "-separated; empty when it is not flagged.
+    pub reason: String,
+}
+
+impl ShapeTrust {
+    /// True when the shape should be checked.
+    pub fn flagged(&self) -> bool {
+        !self.flags.is_empty()
+    }
+}
+
+/// Every shape's [`ShapeTrust`], and every aligned pair's [`SecondSolution`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trust {
+    /// One per shape, in shape order.
+    pub shapes: Vec<ShapeTrust>,
+    /// One per aligned pair, both ways (the offset seen from each side).
+    pub pairs: PairTable<SecondSolution>,
+    /// True when every aligned pair's best alignment is within [`CONGRUENT_EXCESS`] of a
+    /// perfect match: the outlines are all one shape up to position, size, rotation and start
+    /// point, and the maps say nothing about a collection (often a sign of a wrong input, such
+    /// as the same file copied, or image frames traced instead of shapes).
+    pub congruent: bool,
+}
+
+/// The largest mean cost per point (above the step penalty's floor, in curvature units: a
+/// circle's curvature is 1) at which two outlines count as congruent. Two resamplings of one
+/// outline from different start points and sizes stay far below it; different outlines of one
+/// kind (data/morph's neighbouring frames) are above.
+pub const CONGRUENT_EXCESS: f64 = 0.02;
+
+impl Trust {
+    /// The warning a run gives about its collection, if any: all outlines congruent.
+    pub fn warning(&self) -> Option<String> {
+        self.congruent.then(|| {
+            format!(
+                "all {} outlines are congruent (one shape up to position, size, rotation and \
+                 start point): the maps are exact but say nothing about a collection; is the \
+                 same outline repeated, or were image frames traced instead of shapes?",
+                self.shapes.len()
+            )
+        })
+    }
+}
+
+impl Trust {
+    /// How many shapes are flagged (`shapes.csv`'s `flagged`, "N shapes to check").
+    pub fn flagged_count(&self) -> usize {
+        self.shapes.iter().filter(|s| s.flagged()).count()
+    }
+}
+
+/// A signal as vectors of two channels whose L1 distance is the signal's own cost: curvature
+/// with a zero second channel, the two scales, or curvature and the weighted turning function.
+fn samples(signal: &Signal) -> Vec<[f64; 2]> {
+    if let Some(values) = signal.as_curvature() {
+        values.iter().map(|&c| [c, 0.0]).collect()
+    } else if let Some(values) = signal.as_turning() {
+        values.iter().map(|s| [s.curvature, s.turning]).collect()
+    } else {
+        signal.to_multi_scale()
+    }
+}
+
+/// `values` averaged over `count` equal runs of consecutive samples (all of them when there
+/// are no more than `count`).
+fn coarsen(values: &[[f64; 2]], count: usize) -> Vec<[f64; 2]> {
+    let n = values.len();
+    if n <= count {
+        return values.to_vec();
+    }
+    (0..count)
+        .map(|k| {
+            let (from, to) = (k * n / count, ((k + 1) * n / count).max(k * n / count + 1));
+            let mut sum = [0.0; 2];
+            for v in &values[from..to] {
+                sum[0] += v[0];
+                sum[1] += v[1];
+            }
+            let len = (to - from) as f64;
+            [sum[0] / len, sum[1] / len]
+        })
+        .collect()
+}
+
+/// The cheapest rotation and the second solution of one rotation-cost profile: the cheapest
+/// local minimum at least `far` × M rotations from the best, its cost over the best's (both
+/// less `floor`), its offset from the best as a fraction of M, and the best's excess over the
+/// floor per point (of `points`).
+fn second_solution(
+    costs: &[f64],
+    floor: f64,
+    points: usize,
+    far: f64,
+) -> (usize, SecondSolution) {
+    let m = costs.len();
+    let best = (0..m)
+        .min_by(|&a, &b| costs[a].total_cmp(&costs[b]))
+        .unwrap_or(0);
+    let reach = (far * m as f64).ceil() as usize;
+    let distance = |s: usize| {
+        let d = s.abs_diff(best);
+        d.min(m - d)
+    };
+    let local_minimum = |s: usize| {
+        costs[s] <= costs[(s + m - 1) % m] && costs[s] <= costs[(s + 1) % m]
+    };
+    let second = (0..m)
+        .filter(|&s| distance(s) >= reach && local_minimum(s))
+        .min_by(|&a, &b| costs[a].total_cmp(&costs[b]));
+    // A tiny constant keeps two perfect matches (a symmetric outline with itself) at 1.
+    let eps = 1e-9 * (1.0 + floor);
+    let above = |c: f64| (c - floor).max(0.0) + eps;
+    let excess = (costs[best] - floor).max(0.0) / points as f64;
+    let solution = match second {
+        Some(s) => SecondSolution {
+            ratio: above(costs[s]) / above(costs[best]),
+            offset: ((s + m - best) % m) as f64 / m as f64,
+            excess,
+        },
+        None => SecondSolution {
+            ratio: f64::INFINITY,
+            offset: 0.0,
+            excess,
+        },
+    };
+    (best, solution)
+}
+
+/// The landmark of a shape that two maps from it send furthest apart, and how far (on the
+/// target's `metric`): the one whose placement would tell the two solutions apart. `None`
+/// when the shape has no landmarks.
+pub fn settling_landmark(
+    landmarks: &BTreeMap<String, u32>,
+    map: &ContourMap,
+    other: &ContourMap,
+    metric: &Metric,
+) -> Option<(String, f64)> {
+    landmarks
+        .iter()
+        .filter(|(_, &p)| (p as usize) < map.len() && (p as usize) < other.len())
+        .map(|(name, &p)| (name, metric.distance(map.apply(p), other.apply(p))))
+        // The first name of the largest distance.
+        .fold(None, |best: Option<(&String, f64)>, (name, d)| match best {
+            Some((_, b)) if b >= d => best,
+            _ => Some((name, d)),
+        })
+        .map(|(name, d)| (name.clone(), d))
+}
+
+/// The mean distance on shape j between `map`'s image of each point of shape i and its image
+/// along the two-step routes through up to `limit` other shapes (evenly spread), their median.
+fn route_disagreement(
+    maps: &MapCollection,
+    metrics: &[Metric],
+    (i, j): (usize, usize),
+    limit: usize,
+) -> f64 {
+    let n = maps.shape_count();
+    let map = maps.get(i, j).expect("pair has a map");
+    let through: Vec<usize> = (0..n)
+        .filter(|&k| k != i && k != j)
+        .filter(|&k| maps.get(i, k).is_some() && maps.get(k, j).is_some())
+        .collect();
+    let step = through.len().div_ceil(limit.max(1)).max(1);
+    let points = maps.size(i) as u32;
+    let mut distances: Vec<f64> = through
+        .iter()
+        .step_by(step)
+        .map(|&k| {
+            let (ik, kj) = (maps.get(i, k).expect("map"), maps.get(k, j).expect("map"));
+            (0..points)
+                .map(|p| metrics[j].distance(map.apply(p), kj.apply(ik.apply(p))))
+                .sum::<f64>()
+                / points.max(1) as f64
+        })
+        .collect();
+    median(&mut distances)
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    let mid = values.len() / 2;
+    if values.len() % 2 == 1 {
+        values[mid]
+    } else {
+        0.5 * (values[mid - 1] + values[mid])
+    }
+}
+
+/// For each shape, whether it is *self-ambiguous*: turned to its own second solution (the
+/// cheapest local minimum of its rotation costs against itself at least `far` of the outline
+/// from the identity), it matches itself at least as well as it matches the median other shape
+/// it is aligned with. Such a shape's symmetry (a half-turn, or a part like another part) is
+/// within the collection's own variation, so no score of its maps can tell a map from its
+/// turned twin. `signals` are the shapes' samples (two channels), `pairs` the aligned pairs.
+///
+/// # Complexity
+/// One rotation profile per shape and per pair at `coarse` points: O((n + pairs) C² log C).
+pub(crate) fn self_ambiguous(
+    signals: &[Vec<[f64; 2]>],
+    pairs: &[(usize, usize)],
+    step_penalty: f64,
+    coarse: usize,
+    far: f64,
+) -> Vec<bool> {
+    let coarse: Vec<Vec<[f64; 2]>> = signals.iter().map(|s| coarsen(s, coarse)).collect();
+    let profile = |dtw: &mut CyclicDtw, i: usize, j: usize| {
+        let (a, b) = (&coarse[i], &coarse[j]);
+        let costs = dtw.rotation_costs(a, b);
+        let points = a.len().max(b.len());
+        let floor = step_penalty * points as f64;
+        let (best, solution) = second_solution(&costs, floor, points, far);
+        // The second solution's own excess per point, from its ratio to the best's.
+        let eps = 1e-9 * (1.0 + floor);
+        let second = solution.ratio * ((costs[best] - floor).max(0.0) + eps) - eps;
+        (solution.excess, second.max(0.0) / points as f64)
+    };
+    let new = || CyclicDtw::new().with_step_penalty(step_penalty);
+    let own: Vec<f64> = (0..coarse.len())
+        .into_par_iter()
+        .map_init(new, |dtw, i| profile(dtw, i, i).1)
+        .collect();
+    let excess: Vec<((usize, usize), f64)> = pairs
+        .par_iter()
+        .map_init(new, |dtw, &(i, j)| ((i, j), profile(dtw, i, j).0))
+        .collect();
+    let mut by_shape: Vec<Vec<f64>> = vec![Vec::new(); coarse.len()];
+    for ((i, j), e) in excess {
+        by_shape[i].push(e);
+        by_shape[j].push(e);
+    }
+    own.iter()
+        .zip(&mut by_shape)
+        .map(|(&e, others)| !others.is_empty() && e <= median(others))
+        .collect()
+}
+
+/// [`self_ambiguous`] on prepared signals.
+pub(crate) fn self_ambiguous_signals(
+    signals: &[&Signal],
+    pairs: &[(usize, usize)],
+    step_penalty: f64,
+) -> Vec<bool> {
+    let options = TrustOptions::default();
+    let samples: Vec<Vec<[f64; 2]>> = signals.iter().map(|s| samples(s)).collect();
+    self_ambiguous(&samples, pairs, step_penalty, options.coarse_points, options.far)
+}
+
+/// Two-step routes through at most this many shapes judge a map's disagreement: enough for a
+/// stable median, and the cost stays n² · 16 · N however large the collection.
+const ROUTES: usize = 16;
+
+/// Judges every shape of a run: the second solutions of its aligned pairs (on the shapes'
+/// signals, averaged down to [`TrustOptions::coarse_points`], DTW with `step_penalty`), its
+/// group, and its final maps' disagreement with their two-step routes; flags and reasons as
+/// the module describes. `initial` holds the DTW maps (its pairs are the aligned ones),
+/// `final_maps` the maps the run ended with.
+///
+/// # Complexity
+/// One full rotation profile per aligned pair at the coarse resolution (O(C² log C), C the
+/// coarse points), 16 two-step routes per final map (O(16 N) each), and one linear DTW at full
+/// resolution per flagged shape for its reason.
+pub fn assess_trust(
+    shapes: &[PreparedShape],
+    initial: &MapCollection,
+    final_maps: &MapCollection,
+    metrics: &[Metric],
+    step_penalty: f64,
+    options: &TrustOptions,
+) -> Trust {
+    let n = shapes.len();
+    let full: Vec<Vec<[f64; 2]>> = shapes.iter().map(|s| samples(&s.signal)).collect();
+    let coarse: Vec<Vec<[f64; 2]>> = full
+        .iter()
+        .map(|s| coarsen(s, options.coarse_points))
+        .collect();
+    let pairs: Vec<(usize, usize)> = initial.pairs().filter(|&(i, j)| i < j).collect();
+    let solved: Vec<((usize, usize), usize, SecondSolution)> = pairs
+        .par_iter()
+        .map_init(
+            || CyclicDtw::new().with_step_penalty(step_penalty),
+            |dtw, &(i, j)| {
+                let (a, b) = (&coarse[i], &coarse[j]);
+                let costs = dtw.rotation_costs(a, b);
+                let points = a.len().max(b.len());
+                let floor = step_penalty * points as f64;
+                let (best, solution) = second_solution(&costs, floor, points, options.far);
+                ((i, j), best, solution)
+            },
+        )
+        .collect();
+    let mut table = PairTable::new(n);
+    let mut shifts = BTreeMap::new();
+    for &((i, j), best, solution) in &solved {
+        table.insert(i, j, solution);
+        let back = SecondSolution {
+            offset: (1.0 - solution.offset) % 1.0,
+            ..solution
+        };
+        table.insert(j, i, back);
+        shifts.insert((i, j), (best, solution));
+    }
+    let ambiguous = |s: &SecondSolution| s.ratio <= options.second_solution;
+    // Shares of ambiguous alignments, and the groups: union-find over unambiguous ones.
+    let mut degree = vec![(0usize, 0usize); n];
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    for &((i, j), _, solution) in &solved {
+        let amb = ambiguous(&solution);
+        for k in [i, j] {
+            degree[k].0 += amb as usize;
+            degree[k].1 += 1;
+        }
+        if !amb {
+            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
+    let mut sizes: BTreeMap<usize, usize> = BTreeMap::new();
+    for &r in &roots {
+        *sizes.entry(r).or_default() += 1;
+    }
+    // Largest first, then by the smallest member (a root is its component's smallest index).
+    let mut order: Vec<(usize, usize)> = sizes.iter().map(|(&r, &s)| (r, s)).collect();
+    order.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let number: BTreeMap<usize, usize> = order
+        .iter()
+        .enumerate()
+        .map(|(k, &(r, _))| (r, k + 1))
+        .collect();
+    let reference = order.first().map_or(0, |&(_, s)| s);
+    let disagreements: PairTable<f64> = final_maps
+        .par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
+    let mut trusts: Vec<ShapeTrust> = (0..n)
+        .map(|i| {
+            let (amb, total) = degree[i];
+            let ambiguity = amb as f64 / total.max(1) as f64;
+            let group = number[&roots[i]];
+            let size = sizes[&roots[i]];
+            let mut own: Vec<f64> = (0..n)
+                .filter(|&j| j != i)
+                .flat_map(|j| [disagreements.get(i, j), disagreements.get(j, i)])
+                .flatten()
+                .copied()
+                .collect();
+            let disagreement = median(&mut own);
+            let mut flags = Vec::new();
+            // A group other than the reference: apart from it. (Everything ambiguous leaves
+            // only single shapes, and then each is ambiguous on its own.)
+            if group > 1 && size > 1 && reference > 1 {
+                flags.push(Flag::GroupApart);
+            } else if total > 0 && (ambiguity >= options.ambiguous_share || size < reference) {
+                flags.push(Flag::Ambiguous);
+            }
+            if disagreement >= options.disagreement {
+                flags.push(Flag::Disagreeing);
+            }
+            ShapeTrust {
+                ambiguity,
+                group,
+                disagreement,
+                flags,
+                reason: String::new(),
+            }
+        })
+        .collect();
+    // Reasons, with the landmark that would settle each ambiguity.
+    let reasons: Vec<String> = (0..n)
+        .into_par_iter()
+        .map_init(
+            || CyclicDtw::new().with_step_penalty(step_penalty),
+            |dtw, i| {
+                let trust = &trusts[i];
+                if !trust.flagged() {
+                    return String::new();
+                }
+                let partners = |j: usize| table.get(i, j).map(|s: &SecondSolution| s.ratio);
+                let closest = (0..n)
+                    .filter(|&j| j != i)
+                    .filter(|&j| trust.flags[0] != Flag::GroupApart || trusts[j].group == 1)
+                    .filter_map(|j| Some((j, partners(j)?)))
+                    .filter(|(_, r)| r.is_finite())
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                let settle = closest.and_then(|(j, _)| {
+                    let (lo, hi) = (i.min(j), i.max(j));
+                    let &(best, solution) = shifts.get(&(lo, hi))?;
+                    let (a, b) = (&full[lo], &full[hi]);
+                    let m = coarse[hi].len();
+                    let second = (best as f64 + solution.offset * m as f64).round() as usize % m;
+                    let shift = second * b.len() / m;
+                    let (ab, ba) = dtw.align_at(a, b, shift).maps();
+                    let alternative = if lo == i { ab } else { ba };
+                    let current = initial.get(i, j)?;
+                    settling_landmark(&shapes[i].truth.landmarks, current, &alternative, &metrics[j])
+                });
+                reason(trust, &trusts, closest.map(|c| c.1), settle, options)
+            },
+        )
+        .collect();
+    for (trust, reason) in trusts.iter_mut().zip(reasons) {
+        trust.reason = reason;
+    }
+    let congruent = !solved.is_empty() && solved.iter().all(|(_, _, s)| s.excess <= CONGRUENT_EXCESS);
+    Trust {
+        shapes: trusts,
+        pairs: table,
+        congruent,
+    }
+}
+
+/// The plain words for a flagged shape's flags.
+fn reason(
+    trust: &ShapeTrust,
+    all: &[ShapeTrust],
+    closest: Option<f64>,
+    settle: Option<(String, f64)>,
+    options: &TrustOptions,
+) -> String {
+    let settle_words = match &settle {
+        Some((name, d)) => format!(
+            "placing landmark {name} would settle it (the two solutions put it {d:.2} of the \
+             outline apart)"
+        ),
+        None => "one landmark placed on it would settle it".to_string(),
+    };
+    let mut parts = Vec::new();
+    for flag in &trust.flags {
+        parts.push(match flag {
+            Flag::Ambiguous => format!(
+                "{:.0}% of its alignments have a second solution far along the outline that \
+                 costs at most {:.2}× the best{} (a symmetry, or a part that looks like another \
+                 part); {settle_words}",
+                100.0 * trust.ambiguity,
+                options.second_solution,
+                closest.map_or(String::new(), |r| format!(", one only {r:.2}×")),
+            ),
+            Flag::GroupApart => {
+                let size = all.iter().filter(|s| s.group == trust.group).count();
+                let rest = all.iter().filter(|s| s.group == 1).count();
+                format!(
+                    "one of a group of {size} shapes (group {}) that match each other, while \
+                     their alignments to the {rest} shapes of group 1 have second solutions: \
+                     the group may be matched the wrong way round to the rest, as consistently; \
+                     {settle_words}",
+                    trust.group
+                )
+            }
+            Flag::Disagreeing => format!(
+                "its final maps disagree with the two-step routes by {:.3} of the outline \
+                 (median), more than {:.3}",
+                trust.disagreement, options.disagreement
+            ),
+        });
+    }
+    parts.join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_profile_with_two_valleys_has_a_close_second_solution() {
+        // Two valleys half a turn apart, the second 1.2× the first above a floor of 10.
+        let costs: Vec<f64> = (0..16)
+            .map(|s| {
+                let d = |c: usize| (s as f64 - c as f64).abs().min(16.0 - (s as f64 - c as f64).abs());
+                10.0 + (5.0 + d(3)).min(6.0 + d(11))
+            })
+            .collect();
+        let (best, second) = second_solution(&costs, 10.0, 16, 0.2);
+        assert_eq!(best, 3);
+        assert!((second.ratio - 1.2).abs() < 1e-6, "{second:?}");
+        assert_eq!(second.offset, 0.5);
+        // One valley: no second solution far away.
+        let single: Vec<f64> = (0..16).map(|s| 10.0 + (s as f64 - 3.0).abs()).collect();
+        assert!(second_solution(&single, 10.0, 16, 0.2).1.ratio.is_infinite());
+        assert!((second.excess - 5.0 / 16.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coarsening_averages_runs() {
+        let v: Vec<[f64; 2]> = (0..8).map(|k| [k as f64, 1.0]).collect();
+        assert_eq!(coarsen(&v, 4), vec![[0.5, 1.0], [2.5, 1.0], [4.5, 1.0], [6.5, 1.0]]);
+        assert_eq!(coarsen(&v, 16), v);
+    }
+
+    #[test]
+    fn the_settling_landmark_is_the_one_moved_most() {
+        let landmarks: BTreeMap<String, u32> =
+            [("nose".to_string(), 0), ("tail".to_string(), 4)].into();
+        let id = ContourMap::identity(8);
+        // Point 0 goes to 0 or 4 (half a turn), point 4 to 4 or 5.
+        let other = ContourMap::new(vec![4, 1, 2, 3, 5, 5, 6, 7]);
+        let metric = Metric::Uniform { len: 8 };
+        assert_eq!(
+            settling_landmark(&landmarks, &id, &other, &metric),
+            Some(("nose".to_string(), 0.5))
+        );
+        assert_eq!(settling_landmark(&BTreeMap::new(), &id, &other, &metric), None);
+    }
+}
