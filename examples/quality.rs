@@ -343,14 +343,14 @@ fn add(a: (usize, usize, usize, usize), b: (usize, usize, usize, usize)) -> (usi
 fn trust_grid() -> Vec<TrustOptions> {
     let mut grid = Vec::new();
     for coarse in [64, 128] {
-        for ratio in [1.02, 1.05, 1.1, 1.2, 1.35] {
-            for share in [0.5, 0.75] {
+        for ratio in [1.05, 1.1, 1.2, 1.35, 1.5] {
+            for coherence in [0.6, 0.8, 0.9] {
                 for disagreement in [0.02, 0.03, 0.05] {
                     grid.push(
                         TrustOptions::default()
                             .with_coarse_points(coarse)
                             .with_second_solution(ratio)
-                            .with_ambiguous_share(share)
+                            .with_coherence(coherence)
                             .with_disagreement(disagreement),
                     );
                 }
@@ -554,7 +554,7 @@ fn main() {
     }
     if grid {
         println!();
-        println!("| coarse points | second solution | ambiguous share | disagreement | recall | precision | shapes flagged |");
+        println!("| coarse points | second solution | coherence | disagreement | recall | precision | shapes flagged |");
         println!("|---|---|---|---|---|---|---|");
         for (options, score) in grid_options.iter().zip(&grid_scores) {
             let (recall, precision) = recall_precision(*score);
@@ -562,7 +562,7 @@ fn main() {
                 "| {} | {} | {} | {} | {recall} | {precision} | {} |",
                 options.coarse_points,
                 options.second_solution,
-                options.ambiguous_share,
+                options.coherence,
                 options.disagreement,
                 score.2
             );

@@ -48,6 +48,15 @@ pub struct TrustOptions {
     ///
     /// Default value: 0.5.
     pub ambiguous_share: f64,
+    /// The second solutions of a shape's ambiguous alignments point one way when the mean of
+    /// their offsets on its outline, as unit vectors (e^{2πi·offset}), is at least this long:
+    /// then turning the shape by that offset is one consistent alternative for all its maps
+    /// (a symmetry, or a part that looks like another), whereas second solutions scattered
+    /// along the outline are each pair's own and cannot all be taken at once. 1 is every
+    /// offset the same, 0.81 a spread of about ±0.1 of the outline.
+    ///
+    /// Default value: 0.8.
+    pub coherence: f64,
     /// A shape is disagreeing when the median disagreement of its final maps with their
     /// two-step routes (a fraction of the outline) is at least this. A wrong map is 0.05 off.
     ///
@@ -67,6 +76,7 @@ impl Default for TrustOptions {
             second_solution: 1.5,
             far: 0.2,
             ambiguous_share: 0.5,
+            coherence: 0.8,
             disagreement: 0.03,
             coarse_points: 64,
         }
@@ -92,6 +102,12 @@ impl TrustOptions {
         self
     }
 
+    /// Sets [`TrustOptions::coherence`].
+    pub fn with_coherence(mut self, value: f64) -> Self {
+        self.coherence = value;
+        self
+    }
+
     /// Sets [`TrustOptions::disagreement`].
     pub fn with_disagreement(mut self, value: f64) -> Self {
         self.disagreement = value;
@@ -108,7 +124,8 @@ impl TrustOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for a second-solution factor below 1 or not finite, a far
-    /// distance outside (0, 0.5], a share outside (0, 1], a negative disagreement, or fewer
+    /// distance outside (0, 0.5], a share or coherence outside (0, 1] and [0, 1], a negative
+    /// disagreement, or fewer
     /// than 8 coarse points.
     pub fn validate(&self) -> Result<()> {
         let invalid = |option, reason: String| Err(Error::InvalidOption { option, reason });
@@ -128,6 +145,12 @@ impl TrustOptions {
             return invalid(
                 "TrustOptions::ambiguous_share",
                 format!("{} is not a share in (0, 1]", self.ambiguous_share),
+            );
+        }
+        if !(0.0..=1.0).contains(&self.coherence) {
+            return invalid(
+                "TrustOptions::coherence",
+                format!("{} is not a length in [0, 1]", self.coherence),
             );
         }
         if !(self.disagreement.is_finite() && self.disagreement >= 0.0) {
@@ -177,6 +200,9 @@ pub struct ShapeTrust {
     /// The share of its alignments with a second solution within
     /// [`TrustOptions::second_solution`] of the best.
     pub ambiguity: f64,
+    /// How much its ambiguous alignments' second solutions agree on where they turn it
+    /// ([`TrustOptions::coherence`]); 0 when none is ambiguous.
+    pub coherence: f64,
     /// Its group: the connected component of the unambiguous alignments it belongs to,
     /// numbered from 1 by size (1 is the largest, the reference).
     pub group: usize,
@@ -380,8 +406,8 @@ fn median(values: &mut [f64]) -> f64 {
 
 /// For each shape, whether it is *self-ambiguous*: turned to its own second solution (the
 /// cheapest local minimum of its rotation costs against itself at least `far` of the outline
-/// from the identity), it matches itself at least as well as it matches the median other shape
-/// it is aligned with. Such a shape's symmetry (a half-turn, or a part like another part) is
+/// from the identity), it matches itself at least as well as it matches every other shape it
+/// is aligned with, its nearest included. Such a shape's symmetry (a half-turn, or a part like another part) is
 /// within the collection's own variation, so no score of its maps can tell a map from its
 /// turned twin. `signals` are the shapes' samples (two channels), `pairs` the aligned pairs.
 ///
@@ -422,7 +448,7 @@ pub(crate) fn self_ambiguous(
     }
     own.iter()
         .zip(&mut by_shape)
-        .map(|(&e, others)| !others.is_empty() && e <= median(others))
+        .map(|(&e, others)| !others.is_empty() && others.iter().all(|&o| e <= o))
         .collect()
 }
 
@@ -527,6 +553,45 @@ pub fn assess_trust(
         .map(|(k, &(r, _))| (r, k + 1))
         .collect();
     let reference = order.first().map_or(0, |&(_, s)| s);
+    // Where the second solutions turn each shape, seen on its own outline (the offset of
+    // the pair into it), summed as unit vectors: per shape, and per group against the reference.
+    let unit = |offset: f64| {
+        let angle = std::f64::consts::TAU * offset;
+        (angle.cos(), angle.sin())
+    };
+    let mut turn = vec![(0.0, 0.0, 0usize); n];
+    let mut group_turn: BTreeMap<usize, (f64, f64, usize, usize)> = BTreeMap::new();
+    let reference_root = order.first().map_or(0, |&(r, _)| r);
+    for &((i, j), _, solution) in &solved {
+        for (from, to) in [(i, j), (j, i)] {
+            let into = table.get(from, to).expect("both ways stored");
+            let apart = roots[to] != reference_root && roots[from] == reference_root;
+            if apart {
+                let entry = group_turn.entry(roots[to]).or_default();
+                entry.3 += 1;
+            }
+            if !ambiguous(&solution) {
+                continue;
+            }
+            let (c, s) = unit(into.offset);
+            turn[to].0 += c;
+            turn[to].1 += s;
+            turn[to].2 += 1;
+            if apart {
+                let entry = group_turn.entry(roots[to]).or_default();
+                entry.0 += c;
+                entry.1 += s;
+                entry.2 += 1;
+            }
+        }
+    }
+    let length = |(c, s, k): (f64, f64, usize)| {
+        if k == 0 {
+            0.0
+        } else {
+            (c * c + s * s).sqrt() / k as f64
+        }
+    };
     let disagreements: PairTable<f64> = final_maps
         .par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
     let mut trusts: Vec<ShapeTrust> = (0..n)
@@ -542,12 +607,22 @@ pub fn assess_trust(
                 .copied()
                 .collect();
             let disagreement = median(&mut own);
+            let coherence = length(turn[i]);
             let mut flags = Vec::new();
-            // A group other than the reference: apart from it. (Everything ambiguous leaves
-            // only single shapes, and then each is ambiguous on its own.)
-            if group > 1 && size > 1 && reference > 1 {
+            // A group other than the reference is apart from it when most of its alignments to
+            // the reference are ambiguous, all turning the group the same way: the world in
+            // which the group is turned is as consistent. (Everything ambiguous leaves only
+            // single shapes, and then each is judged on its own.)
+            let apart = group_turn.get(&roots[i]).is_some_and(|&(c, s, k, all)| {
+                k as f64 >= options.ambiguous_share * all as f64
+                    && length((c, s, k)) >= options.coherence
+            });
+            if group > 1 && size > 1 && reference > 1 && apart {
                 flags.push(Flag::GroupApart);
-            } else if total > 0 && (ambiguity >= options.ambiguous_share || size < reference) {
+            } else if total > 0
+                && ambiguity >= options.ambiguous_share
+                && coherence >= options.coherence
+            {
                 flags.push(Flag::Ambiguous);
             }
             if disagreement >= options.disagreement {
@@ -555,6 +630,7 @@ pub fn assess_trust(
             }
             ShapeTrust {
                 ambiguity,
+                coherence,
                 group,
                 disagreement,
                 flags,
@@ -625,9 +701,9 @@ fn reason(
     for flag in &trust.flags {
         parts.push(match flag {
             Flag::Ambiguous => format!(
-                "{:.0}% of its alignments have a second solution far along the outline that \
-                 costs at most {:.2}× the best{} (a symmetry, or a part that looks like another \
-                 part); {settle_words}",
+                "{:.0}% of its alignments have a second solution that costs at most {:.2}× the \
+                 best{}, all turning it about the same way (a symmetry, or a part that looks like \
+                 another part); {settle_words}",
                 100.0 * trust.ambiguity,
                 options.second_solution,
                 closest.map_or(String::new(), |r| format!(", one only {r:.2}×")),
@@ -637,9 +713,9 @@ fn reason(
                 let rest = all.iter().filter(|s| s.group == 1).count();
                 format!(
                     "one of a group of {size} shapes (group {}) that match each other, while \
-                     their alignments to the {rest} shapes of group 1 have second solutions: \
-                     the group may be matched the wrong way round to the rest, as consistently; \
-                     {settle_words}",
+                     their alignments to the {rest} shapes of group 1 have second solutions that \
+                     turn the group one way: the group may be matched the wrong way round to \
+                     the rest, as consistently; {settle_words}",
                     trust.group
                 )
             }
