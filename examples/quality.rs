@@ -335,7 +335,10 @@ fn recall_precision(s: (usize, usize, usize, usize)) -> (String, String) {
     (ratio(s.1, s.0), ratio(s.3, s.2))
 }
 
-fn add(a: (usize, usize, usize, usize), b: (usize, usize, usize, usize)) -> (usize, usize, usize, usize) {
+fn add(
+    a: (usize, usize, usize, usize),
+    b: (usize, usize, usize, usize),
+) -> (usize, usize, usize, usize) {
     (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3)
 }
 

@@ -108,5 +108,6 @@ pub use pipeline::{
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
 pub use trust::{
-    assess_trust, settling_landmark, Flag, CONGRUENT_EXCESS, SecondSolution, ShapeTrust, Trust, TrustOptions,
+    assess_trust, settling_landmark, Flag, SecondSolution, ShapeTrust, Trust, TrustOptions,
+    CONGRUENT_EXCESS,
 };

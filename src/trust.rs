@@ -300,12 +300,7 @@ fn coarsen(values: &[[f64; 2]], count: usize) -> Vec<[f64; 2]> {
 /// local minimum at least `far` × M rotations from the best, its cost over the best's (both
 /// less `floor`), its offset from the best as a fraction of M, and the best's excess over the
 /// floor per point (of `points`).
-fn second_solution(
-    costs: &[f64],
-    floor: f64,
-    points: usize,
-    far: f64,
-) -> (usize, SecondSolution) {
+fn second_solution(costs: &[f64], floor: f64, points: usize, far: f64) -> (usize, SecondSolution) {
     let m = costs.len();
     let best = (0..m)
         .min_by(|&a, &b| costs[a].total_cmp(&costs[b]))
@@ -315,9 +310,8 @@ fn second_solution(
         let d = s.abs_diff(best);
         d.min(m - d)
     };
-    let local_minimum = |s: usize| {
-        costs[s] <= costs[(s + m - 1) % m] && costs[s] <= costs[(s + 1) % m]
-    };
+    let local_minimum =
+        |s: usize| costs[s] <= costs[(s + m - 1) % m] && costs[s] <= costs[(s + 1) % m];
     let second = (0..m)
         .filter(|&s| distance(s) >= reach && local_minimum(s))
         .min_by(|&a, &b| costs[a].total_cmp(&costs[b]));
@@ -460,7 +454,13 @@ pub(crate) fn self_ambiguous_signals(
 ) -> Vec<bool> {
     let options = TrustOptions::default();
     let samples: Vec<Vec<[f64; 2]>> = signals.iter().map(|s| samples(s)).collect();
-    self_ambiguous(&samples, pairs, step_penalty, options.coarse_points, options.far)
+    self_ambiguous(
+        &samples,
+        pairs,
+        step_penalty,
+        options.coarse_points,
+        options.far,
+    )
 }
 
 /// Two-step routes through at most this many shapes judge a map's disagreement: enough for a
@@ -498,6 +498,15 @@ pub fn assess_trust(
             || CyclicDtw::new().with_step_penalty(step_penalty),
             |dtw, &(i, j)| {
                 let (a, b) = (&coarse[i], &coarse[j]);
+                if a.is_empty() || b.is_empty() {
+                    // Maps given without signals (`improve`): nothing to read.
+                    let none = SecondSolution {
+                        ratio: f64::INFINITY,
+                        offset: 0.0,
+                        excess: f64::INFINITY,
+                    };
+                    return ((i, j), 0, none);
+                }
                 let costs = dtw.rotation_costs(a, b);
                 let points = a.len().max(b.len());
                 let floor = step_penalty * points as f64;
@@ -592,8 +601,8 @@ pub fn assess_trust(
             (c * c + s * s).sqrt() / k as f64
         }
     };
-    let disagreements: PairTable<f64> = final_maps
-        .par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
+    let disagreements: PairTable<f64> =
+        final_maps.par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
     let mut trusts: Vec<ShapeTrust> = (0..n)
         .map(|i| {
             let (amb, total) = degree[i];
@@ -665,7 +674,12 @@ pub fn assess_trust(
                     let (ab, ba) = dtw.align_at(a, b, shift).maps();
                     let alternative = if lo == i { ab } else { ba };
                     let current = initial.get(i, j)?;
-                    settling_landmark(&shapes[i].truth.landmarks, current, &alternative, &metrics[j])
+                    settling_landmark(
+                        &shapes[i].truth.landmarks,
+                        current,
+                        &alternative,
+                        &metrics[j],
+                    )
                 });
                 reason(trust, &trusts, closest.map(|c| c.1), settle, options)
             },
@@ -674,7 +688,8 @@ pub fn assess_trust(
     for (trust, reason) in trusts.iter_mut().zip(reasons) {
         trust.reason = reason;
     }
-    let congruent = !solved.is_empty() && solved.iter().all(|(_, _, s)| s.excess <= CONGRUENT_EXCESS);
+    let congruent =
+        !solved.is_empty() && solved.iter().all(|(_, _, s)| s.excess <= CONGRUENT_EXCESS);
     Trust {
         shapes: trusts,
         pairs: table,
@@ -738,7 +753,11 @@ mod tests {
         // Two valleys half a turn apart, the second 1.2× the first above a floor of 10.
         let costs: Vec<f64> = (0..16)
             .map(|s| {
-                let d = |c: usize| (s as f64 - c as f64).abs().min(16.0 - (s as f64 - c as f64).abs());
+                let d = |c: usize| {
+                    (s as f64 - c as f64)
+                        .abs()
+                        .min(16.0 - (s as f64 - c as f64).abs())
+                };
                 10.0 + (5.0 + d(3)).min(6.0 + d(11))
             })
             .collect();
@@ -748,14 +767,20 @@ mod tests {
         assert_eq!(second.offset, 0.5);
         // One valley: no second solution far away.
         let single: Vec<f64> = (0..16).map(|s| 10.0 + (s as f64 - 3.0).abs()).collect();
-        assert!(second_solution(&single, 10.0, 16, 0.2).1.ratio.is_infinite());
+        assert!(second_solution(&single, 10.0, 16, 0.2)
+            .1
+            .ratio
+            .is_infinite());
         assert!((second.excess - 5.0 / 16.0).abs() < 1e-12);
     }
 
     #[test]
     fn coarsening_averages_runs() {
         let v: Vec<[f64; 2]> = (0..8).map(|k| [k as f64, 1.0]).collect();
-        assert_eq!(coarsen(&v, 4), vec![[0.5, 1.0], [2.5, 1.0], [4.5, 1.0], [6.5, 1.0]]);
+        assert_eq!(
+            coarsen(&v, 4),
+            vec![[0.5, 1.0], [2.5, 1.0], [4.5, 1.0], [6.5, 1.0]]
+        );
         assert_eq!(coarsen(&v, 16), v);
     }
 
@@ -771,6 +796,9 @@ mod tests {
             settling_landmark(&landmarks, &id, &other, &metric),
             Some(("nose".to_string(), 0.5))
         );
-        assert_eq!(settling_landmark(&BTreeMap::new(), &id, &other, &metric), None);
+        assert_eq!(
+            settling_landmark(&BTreeMap::new(), &id, &other, &metric),
+            None
+        );
     }
 }

@@ -70,14 +70,22 @@ fn outlines_without_symmetry_are_not_flagged() {
         .map(|s| {
             let v = s as f64;
             outline(
-                &[(1.0, 0.6, 0.0), (2.0, 0.8, 0.1), (3.0, 0.3 + 0.02 * v, 0.15 * v)],
+                &[
+                    (1.0, 0.6, 0.0),
+                    (2.0, 0.8, 0.1),
+                    (3.0, 0.3 + 0.02 * v, 0.15 * v),
+                ],
                 5 * s,
             )
         })
         .collect();
     let result = run(&collection(shapes), &options(), &NoProgress).unwrap();
     assert_eq!(result.trust.flagged_count(), 0, "{:?}", result.trust.shapes);
-    assert!(result.trust.shapes.iter().all(|t| t.group == 1 && t.reason.is_empty()));
+    assert!(result
+        .trust
+        .shapes
+        .iter()
+        .all(|t| t.group == 1 && t.reason.is_empty()));
     assert!(result.trust.warning().is_none());
 }
 
@@ -89,5 +97,8 @@ fn a_collection_of_one_outline_says_so() {
     let result = run(&collection(shapes), &options(), &NoProgress).unwrap();
     assert!(result.trust.congruent);
     let warning = result.trust.warning().unwrap();
-    assert!(warning.contains("all 5 outlines are congruent"), "{warning}");
+    assert!(
+        warning.contains("all 5 outlines are congruent"),
+        "{warning}"
+    );
 }

@@ -250,7 +250,9 @@ fn trace(field: &Levels) -> std::result::Result<Contour, String> {
         let hint = match field.rule {
             "light on dark" => "is the shape dark on a light ground? then read it without --invert",
             "dark on light" => "is the shape light on a dark ground? then read it with --invert",
-            _ => "the opaque pixels reach the border: crop the image or make its ground transparent",
+            _ => {
+                "the opaque pixels reach the border: crop the image or make its ground transparent"
+            }
         };
         return Err(format!(
             "the outline runs along the image border ({:.0}% of the border's pixels are \
@@ -568,7 +570,9 @@ mod tests {
         // flag that would fix it.
         let e = read(grey(12, 12, light), false).unwrap_err().to_string();
         assert!(
-            e.contains("t.png") && e.contains("runs along the image border") && e.contains("with --invert"),
+            e.contains("t.png")
+                && e.contains("runs along the image border")
+                && e.contains("with --invert"),
             "{e}"
         );
         let dark = |x: u32, y: u32| 255 - light(x, y);

@@ -95,20 +95,24 @@ pub(super) fn write_confidence(
 /// second solution), `group` (1 the reference), `disagreement` (its final maps' median
 /// distance to their two-step routes), `flagged` (true: check it) and `reason`.
 pub(super) fn write_shapes(result: &RunResult, staging: &Staging) -> Result<()> {
-    let rows = result.shapes.iter().zip(&result.trust.shapes).map(|(s, t)| {
-        vec![
-            s.name.clone(),
-            s.class.clone().unwrap_or_default(),
-            s.source.display().to_string(),
-            s.shape.perimeter.to_string(),
-            s.shape.len().to_string(),
-            t.ambiguity.to_string(),
-            t.group.to_string(),
-            t.disagreement.to_string(),
-            t.flagged().to_string(),
-            t.reason.clone(),
-        ]
-    });
+    let rows = result
+        .shapes
+        .iter()
+        .zip(&result.trust.shapes)
+        .map(|(s, t)| {
+            vec![
+                s.name.clone(),
+                s.class.clone().unwrap_or_default(),
+                s.source.display().to_string(),
+                s.shape.perimeter.to_string(),
+                s.shape.len().to_string(),
+                t.ambiguity.to_string(),
+                t.group.to_string(),
+                t.disagreement.to_string(),
+                t.flagged().to_string(),
+                t.reason.clone(),
+            ]
+        });
     let header = [
         "name",
         "class",

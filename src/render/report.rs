@@ -284,7 +284,11 @@ fn shapes_to_check(result: &RunResult, html: &mut String) {
         .enumerate()
         .filter(|(_, t)| t.flagged())
         .collect();
-    let noun = if flagged.len() == 1 { "shape" } else { "shapes" };
+    let noun = if flagged.len() == 1 {
+        "shape"
+    } else {
+        "shapes"
+    };
     let _ = writeln!(html, "<h2>{} {noun} to check</h2>", flagged.len());
     if flagged.is_empty() {
         html.push_str(
