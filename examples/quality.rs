@@ -83,7 +83,7 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
             with(align(Features::Turning, 2.0), plain.clone()),
         ),
         (
-            "auto, tolerance in points",
+            "auto with tolerance in points",
             with(align(Features::Auto, 2.0), points_only.clone()),
         ),
         (
