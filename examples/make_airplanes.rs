@@ -10,6 +10,15 @@
 //! 20 designs: every dimension, sweep, tip shape and pose is drawn anew, so fresh collections
 //! of the same kind can be used as held-out sets (docs/quality.md).
 //!
+//! `--mix KIND:COUNT,...` writes a collection of one kind with a minority design instead
+//! (docs/quality.md, shapes to check): COUNT planes of each KIND (`airliner`, `bizjet`,
+//! `fighter`, `prop`, `glider`, `twinboom`), cycling through that kind's designs, each drawn
+//! anew (its own stream, from the seed, the design and the round), e.g.
+//!
+//! ```text
+//! cargo run --release --example make_airplanes -- --seed 4 --mix bizjet:12,twinboom:1 /tmp/mix/bizjet_twin_4
+//! ```
+//!
 //! Each aircraft is built from parts in its own model frame (nose at the origin, tail towards
 //! +y, the aircraft's left wing towards −x as seen from above): a fuselage path with Bézier
 //! nose and tail cone, wings and stabilizers as polygons or paths (straight, rounded or
@@ -1458,7 +1467,7 @@ fn random_pose(rng: &mut Rng, plane: &Airplane) -> Pose {
 }
 
 /// `README.md` of the generated folder, with one table row per shape.
-fn readme(rows: &[(String, String)], seed: u64) -> String {
+fn readme(rows: &[(String, String)], seed: u64, mixed: Option<&str>) -> String {
     let mut out = String::from(
         r#"# airplanes: 20 synthetic aircraft planforms
 
@@ -1505,16 +1514,41 @@ Coordinates have 4 decimals.
     for (name, description) in rows {
         let _ = writeln!(out, "| `{name}` | {description} |");
     }
-    let arguments = match seed {
-        0 => "data/airplanes".to_string(),
-        _ => format!("--seed {seed} DIR"),
+    let arguments = match (seed, mixed) {
+        (0, None) => "data/airplanes".to_string(),
+        (_, None) => format!("--seed {seed} DIR"),
+        (_, Some(spec)) => format!("--seed {seed} --mix {spec} DIR"),
     };
-    out.replace("SEED_ARG data/airplanes", &arguments)
+    out.replace("SEED_ARG data/airplanes", &arguments).replacen(
+        "# airplanes: 20 synthetic",
+        &format!("# airplanes: {} synthetic", rows.len()),
+        1,
+    )
+}
+
+/// The planes `--mix` asks for: (design index, round) for COUNT planes of each kind, cycling
+/// through the kind's designs in [`designs`] order.
+fn mix(spec: &str) -> Vec<(usize, u64)> {
+    let all = designs();
+    let mut planes = Vec::new();
+    for part in spec.split(',') {
+        let (kind, count) = part
+            .split_once(':')
+            .and_then(|(k, c)| Some((k, c.parse::<usize>().ok()?)))
+            .unwrap_or_else(|| panic!("--mix KIND:COUNT,...: {part:?}"));
+        let of_kind: Vec<usize> = (0..all.len()).filter(|&d| all[d].0 == kind).collect();
+        assert!(!of_kind.is_empty(), "--mix: no design of kind {kind:?}");
+        for k in 0..count {
+            planes.push((of_kind[k % of_kind.len()], (k / of_kind.len()) as u64));
+        }
+    }
+    planes
 }
 
 fn main() -> std::io::Result<()> {
     let mut dir = PathBuf::from("data/airplanes");
     let mut seed = 0u64;
+    let mut mixed: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -1524,17 +1558,26 @@ fn main() -> std::io::Result<()> {
                     .and_then(|v| v.parse().ok())
                     .expect("--seed N (a whole number)")
             }
+            "--mix" => mixed = Some(args.next().expect("--mix KIND:COUNT,...")),
             _ => dir = PathBuf::from(arg),
         }
     }
     std::fs::create_dir_all(&dir)?;
+    let all = designs();
+    // Every design once (the default), or the mix: (design, round); a round > 0 draws the
+    // design again from a stream of its own.
+    let planes: Vec<(usize, u64)> = match &mixed {
+        Some(spec) => mix(spec),
+        None => (0..all.len()).map(|d| (d, 0)).collect(),
+    };
     let mut counts = std::collections::BTreeMap::new();
     let mut rows = Vec::new();
-    for (index, (kind, build)) in designs().into_iter().enumerate() {
+    for (index, &(design, round)) in planes.iter().enumerate() {
+        let (kind, build) = all[design];
         let count = counts.entry(kind).or_insert(0);
         *count += 1;
         let name = format!("{kind}_{count:02}");
-        let mut rng = Rng(0x5eed_0000 + index as u64 + (seed << 32));
+        let mut rng = Rng(0x5eed_0000 + design as u64 + (seed << 32) + (round << 56));
         let plane = build(&mut rng);
         debug_assert_eq!(plane.kind, kind);
         let pose = random_pose(&mut rng, &plane);
@@ -1542,5 +1585,5 @@ fn main() -> std::io::Result<()> {
         rows.push((name.clone(), plane.description.clone()));
         println!("{name}: {}", plane.description);
     }
-    std::fs::write(dir.join("README.md"), readme(&rows, seed))
+    std::fs::write(dir.join("README.md"), readme(&rows, seed, mixed.as_deref()))
 }

@@ -22,10 +22,11 @@
 //! without landmarks), an edge {i, j} as wrong when either of its maps is.
 
 use contourmaps::consistency::consensus::disagreements;
+use contourmaps::front_end::choose;
 use contourmaps::render::{category, cumulative, LineChart, Series};
 use contourmaps::{
-    assess_trust, load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions,
-    LoadOptions, Method, NoProgress, RunOptions, RunResult, Trust, TrustOptions,
+    load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions, LoadOptions, Method,
+    NoProgress, RunOptions, RunResult, ShapeTrust, TrustOptions,
 };
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -90,6 +91,10 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
             "auto + step penalty 2",
             with(align(Features::Auto, 2.0), plain),
         ),
+        // Main's defaults before issue 23: auto decided by the warp residual alone
+        // (front_end::choose), the tolerance in points alone. Run after the defaults, whose
+        // DTW maps it reuses when it picks the same front end.
+        ("before", with(align(Features::Auto, 2.0), points_only)),
     ]
 }
 
@@ -291,7 +296,11 @@ fn right_mean(values: &[f64], limit: f64) -> f64 {
 /// The flags against the truth on one collection: (wrong final maps, of them touching a
 /// flagged shape, flagged shapes, of them with wrong maps). A shape has wrong maps when at
 /// least a quarter of its final maps, from it and to it, are wrong.
-fn flag_score(result: &RunResult, trust: &Trust, landmarks: bool) -> (usize, usize, usize, usize) {
+fn flag_score(
+    result: &RunResult,
+    trust: &[ShapeTrust],
+    landmarks: bool,
+) -> (usize, usize, usize, usize) {
     let n = result.shapes.len();
     let threshold = if landmarks { 0.05 } else { 0.1 };
     let last = result.accuracy.last().expect("final maps evaluated");
@@ -300,7 +309,7 @@ fn flag_score(result: &RunResult, trust: &Trust, landmarks: bool) -> (usize, usi
             .and_then(|a| error(a, landmarks))
             .is_some_and(|e| e >= threshold)
     };
-    let flagged = |i: usize| trust.shapes[i].flagged();
+    let flagged = |i: usize| trust[i].flagged();
     let (mut wrong_maps, mut covered) = (0, 0);
     let mut per_shape = vec![(0usize, 0usize); n];
     for i in 0..n {
@@ -342,17 +351,19 @@ fn add(
     (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3)
 }
 
-/// The trust options a `--trust-grid` run scores besides the defaults.
+/// The trust options a `--trust-grid` run scores besides the defaults: the thresholds that
+/// judge a run's evidence ([`contourmaps::Trust::judged`], no alignment again), at the default
+/// coarse resolution and far distance.
 fn trust_grid() -> Vec<TrustOptions> {
     let mut grid = Vec::new();
-    for coarse in [64, 128] {
-        for ratio in [1.05, 1.1, 1.2, 1.35, 1.5] {
+    for ratio in [1.1, 1.2, 1.35, 1.5, 1.75, 2.0] {
+        for share in [0.3, 0.5, 0.7] {
             for coherence in [0.6, 0.8, 0.9] {
                 for disagreement in [0.02, 0.03, 0.05] {
                     grid.push(
                         TrustOptions::default()
-                            .with_coarse_points(coarse)
                             .with_second_solution(ratio)
+                            .with_ambiguous_share(share)
                             .with_coherence(coherence)
                             .with_disagreement(disagreement),
                     );
@@ -361,6 +372,44 @@ fn trust_grid() -> Vec<TrustOptions> {
         }
     }
     grid
+}
+
+/// A shape with no flag.
+fn unflagged() -> ShapeTrust {
+    ShapeTrust {
+        ambiguity: 0.0,
+        coherence: 0.0,
+        group: 1,
+        disagreement: 0.0,
+        flags: Vec::new(),
+        reason: String::new(),
+    }
+}
+
+/// Main's defaults before issue 23 (configuration "before"): `--features auto` decided by the
+/// warp residual alone ([`choose`]), and the noise tolerance in points alone. Reuses the
+/// defaults' run where the choice and the tolerance are the same (at up to 256 points the
+/// defaults' tolerance floor, 3/256 of the perimeter, is at most 3 points).
+fn before(
+    collection: &contourmaps::Collection,
+    options: &RunOptions,
+    defaults: Option<RunResult>,
+    points: usize,
+) -> contourmaps::Result<RunResult> {
+    if let Some(result) = defaults {
+        let front_end = result.front_end.as_ref().expect("a run has a front end");
+        let chosen = if front_end.candidates.is_empty() {
+            front_end.features
+        } else {
+            choose(&front_end.candidates)
+        };
+        if chosen == front_end.features && points <= 256 {
+            return Ok(result);
+        }
+        let align = options.align.clone().with_features(chosen);
+        return run(collection, &options.clone().with_align(align), &NoProgress);
+    }
+    run(collection, options, &NoProgress)
 }
 
 fn main() {
@@ -438,9 +487,14 @@ fn main() {
             .join("/");
         let collection = load_collection(folder, &LoadOptions::default())
             .unwrap_or_else(|e| panic!("{}: {}", folder.display(), e.full_message()));
+        let mut defaults_run: Option<RunResult> = None;
         for (c, (config, options)) in configs.iter().enumerate() {
-            let result = run(&collection, options, &NoProgress)
-                .unwrap_or_else(|e| panic!("{name}: {}", e.full_message()));
+            let result = if *config == "before" {
+                before(&collection, options, defaults_run.take(), points)
+            } else {
+                run(&collection, options, &NoProgress)
+            }
+            .unwrap_or_else(|e| panic!("{name}: {}", e.full_message()));
             if !result.has_truth() {
                 eprintln!("{name}: no labels or landmarks, skipped");
                 break;
@@ -485,18 +539,16 @@ fn main() {
                     a.reroutes.2
                 );
             }
-            let score = flag_score(&result, &result.trust, landmarks);
+            // Main had no flags before issue 23: "before" scores none.
+            let score = if *config == "before" {
+                flag_score(&result, &vec![unflagged(); result.shapes.len()], landmarks)
+            } else {
+                flag_score(&result, &result.trust.shapes, landmarks)
+            };
             flags[c] = add(flags[c], score);
             if *config == "auto + step penalty 2" {
                 for (k, options) in grid_options.iter().enumerate() {
-                    let trust = assess_trust(
-                        &result.shapes,
-                        &result.initial,
-                        result.final_maps(),
-                        &result.metrics,
-                        result.options.align.step_penalty,
-                        options,
-                    );
+                    let trust = result.trust.judged(options);
                     grid_scores[k] = add(grid_scores[k], flag_score(&result, &trust, landmarks));
                 }
             }
@@ -526,6 +578,9 @@ fn main() {
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);
             per_config[c].push(row);
+            if *config == "auto + step penalty 2" {
+                defaults_run = Some(result);
+            }
         }
     }
     println!();
@@ -557,14 +612,14 @@ fn main() {
     }
     if grid {
         println!();
-        println!("| coarse points | second solution | coherence | disagreement | recall | precision | shapes flagged |");
+        println!("| second solution | ambiguous share | coherence | disagreement | recall | precision | shapes flagged |");
         println!("|---|---|---|---|---|---|---|");
         for (options, score) in grid_options.iter().zip(&grid_scores) {
             let (recall, precision) = recall_precision(*score);
             println!(
                 "| {} | {} | {} | {} | {recall} | {precision} | {} |",
-                options.coarse_points,
                 options.second_solution,
+                options.ambiguous_share,
                 options.coherence,
                 options.disagreement,
                 score.2

@@ -4,7 +4,7 @@
 //!
 //! # Two outlines
 //!
-//! [`align`] resamples two outlines, describes them by curvature (or a richer signal,
+//! [`align()`] resamples two outlines, describes them by curvature (or a richer signal,
 //! [`Features`]) and matches them by exact cyclic dynamic time warping:
 //!
 //! ```
@@ -94,7 +94,7 @@ pub use curvature::{curvature, curvature_per_length};
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
-pub use interop::{read_maps, read_points_folder};
+pub use interop::{check_improvable, read_maps, read_points_folder};
 pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
 pub use map::ContourMap;
 pub use metric::Metric;
@@ -111,3 +111,8 @@ pub use trust::{
     assess_trust, settling_landmark, Flag, SecondSolution, ShapeTrust, Trust, TrustOptions,
     CONGRUENT_EXCESS,
 };
+
+/// The README's Rust example, compiled and run as a doctest so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

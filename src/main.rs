@@ -5,11 +5,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::front_end::FrontEnd;
 use contourmaps::output::{write_compare, write_eval, write_lps, write_matching, SkippedShape};
-use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
+use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg, RenderOptions};
 use contourmaps::{
-    evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
-    write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection,
-    Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
+    shapes_from_points, write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions,
+    MapCollection, Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -118,10 +118,10 @@ struct OptimizeArgs {
     /// Algorithm 1, which reroutes every map along its shortest path).
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
-    /// Also keep a map whose LP cost is within this fraction of the perimeter, the front end's
-    /// resolution, at any point count (0: the tolerance in points alone; with
+    /// Also keep a map whose LP cost is within this fraction of the perimeter, at any point
+    /// count (default 3/256: 3 points at 256; 0: the tolerance in points alone; with
     /// --noise-tolerance 0 it gives the paper's Algorithm 1).
-    #[arg(long, default_value_t = 0.02, value_name = "FRACTION")]
+    #[arg(long, default_value_t = contourmaps::consistency::NOISE_RESOLUTION, value_name = "FRACTION")]
     noise_resolution: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
@@ -145,7 +145,8 @@ struct OutputArgs {
     /// Skip the pictures (plots/, transfer/, report.html).
     #[arg(long)]
     no_render: bool,
-    /// How many label-transfer pictures to draw (the pairs whose error changed most).
+    /// How many label-transfer pictures to draw (the pairs whose error changed most), plus one
+    /// onto each shape to check; 0 draws only the --pair ones.
     #[arg(long, default_value_t = 12)]
     transfer: usize,
     /// Also draw the label transfer from shape A to shape B (repeatable), e.g. `--pair a,b`.
@@ -171,7 +172,8 @@ struct RunArgs {
     optimize: OptimizeArgs,
     #[command(flatten)]
     output: OutputArgs,
-    /// Worker threads (default: one per core). Results do not depend on it.
+    /// Worker threads (default: one per core; more than 4 per core is refused). Results do
+    /// not depend on it.
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -183,7 +185,7 @@ struct MapsArgs {
     /// Output folder.
     #[arg(long, default_value = "results")]
     out: PathBuf,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -209,7 +211,7 @@ struct ImproveArgs {
     optimize: OptimizeArgs,
     #[command(flatten)]
     output: OutputArgs,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -239,7 +241,7 @@ struct CompareArgs {
     out: PathBuf,
     #[command(flatten)]
     optimize: OptimizeArgs,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -473,8 +475,20 @@ fn inputs_of<'a>(points: &'a Path, maps: &'a Path, truth: Option<&'a Path>) -> V
         .collect()
 }
 
+/// The most worker threads `--threads` may ask for, per core: results do not depend on the
+/// count, and each thread costs its stack and a start; 100,000 threads took over a minute to
+/// start and stop.
+const MAX_THREADS_PER_CORE: usize = 4;
+
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(threads) = threads {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        anyhow::ensure!(
+            threads <= MAX_THREADS_PER_CORE * cores,
+            "--threads {threads}: at most {} on this machine ({MAX_THREADS_PER_CORE} per core, \
+             {cores} cores)",
+            MAX_THREADS_PER_CORE * cores
+        );
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(1))
             .build_global()
@@ -556,6 +570,8 @@ fn run(args: &RunArgs) -> Result<()> {
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, skipped) = args.input.load()?;
+    let names: Vec<String> = collection.shapes.iter().map(|s| s.name.clone()).collect();
+    check_pair_names(&names, &args.output.pair).map_err(cli_error)?;
     let result = contourmaps::run(&collection, &options, &Bars::new()).map_err(cli_error)?;
     finish_run(&result, staging, &skipped, &args.output)
 }
@@ -605,6 +621,9 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let inputs = inputs_of(&args.points, &args.maps, args.truth.as_deref());
     let staging = stage(&args.out, &inputs)?;
     let (prepared, maps) = read_points_and_maps(&args.points, &args.maps, args.truth.as_deref())?;
+    let names: Vec<String> = prepared.shapes.iter().map(|s| s.name.clone()).collect();
+    check_pair_names(&names, &args.output.pair).map_err(cli_error)?;
+    check_improvable(&maps, &names, &args.maps)?;
     let result = run_on_maps(prepared, maps, None, &options, &Bars::new()).map_err(cli_error)?;
     finish_run(&result, staging, &[], &args.output)
 }

@@ -229,6 +229,9 @@ pub struct Trust {
     pub shapes: Vec<ShapeTrust>,
     /// One per aligned pair, both ways (the offset seen from each side).
     pub pairs: PairTable<SecondSolution>,
+    /// Each final map's disagreement with its two-step routes: the median over up to 16
+    /// routes of the mean distance between their images, a fraction of the outline.
+    pub disagreements: PairTable<f64>,
     /// True when every aligned pair's best alignment is within [`CONGRUENT_EXCESS`] of a
     /// perfect match: the outlines are all one shape up to position, size, rotation and start
     /// point, and the maps say nothing about a collection (often a sign of a wrong input, such
@@ -237,9 +240,12 @@ pub struct Trust {
 }
 
 /// The largest mean cost per point (above the step penalty's floor, in curvature units: a
-/// circle's curvature is 1) at which two outlines count as congruent. Two resamplings of one
-/// outline from different start points and sizes stay far below it; different outlines of one
-/// kind (data/morph's neighbouring frames) are above.
+/// circle's curvature is 1) at which two outlines count as congruent. Copies of one outline
+/// moved, scaled and turned stay far below it; different outlines of one kind (data/morph's
+/// neighbouring frames) are above. Copies re-started a fraction of a sample apart can be above
+/// it too, where the curvature changes fast between samples (up to 0.11 for a three-lobed
+/// outline at 64 points, tests/trust.rs): the check catches a file copied or frames of one
+/// picture, not every congruent collection.
 pub const CONGRUENT_EXCESS: f64 = 0.02;
 
 impl Trust {
@@ -257,6 +263,14 @@ impl Trust {
 }
 
 impl Trust {
+    /// Every shape judged anew from this run's evidence (its pairs' second solutions and its
+    /// final maps' disagreements) under other thresholds, without reasons: for tuning the
+    /// thresholds without aligning again. [`TrustOptions::far`] and
+    /// [`TrustOptions::coarse_points`] shape the evidence itself and are not re-applied.
+    pub fn judged(&self, options: &TrustOptions) -> Vec<ShapeTrust> {
+        judge(self.shapes.len(), &self.pairs, &self.disagreements, options)
+    }
+
     /// How many shapes are flagged (`shapes.csv`'s `flagged`, "N shapes to check").
     pub fn flagged_count(&self) -> usize {
         self.shapes.iter().filter(|s| s.flagged()).count()
@@ -467,6 +481,143 @@ pub(crate) fn self_ambiguous_signals(
 /// stable median, and the cost stays n² · 16 · N however large the collection.
 const ROUTES: usize = 16;
 
+/// The flags of every shape from a run's evidence: each aligned pair's second solution (both
+/// ways, `pairs`) and each final map's disagreement with its two-step routes
+/// (`disagreements`), under `options`' thresholds; reasons left empty. Cheap (no alignment):
+/// [`Trust::judged`] reuses a run's evidence under other thresholds.
+fn judge(
+    n: usize,
+    pairs: &PairTable<SecondSolution>,
+    disagreements: &PairTable<f64>,
+    options: &TrustOptions,
+) -> Vec<ShapeTrust> {
+    let solved: Vec<((usize, usize), SecondSolution)> = pairs
+        .iter()
+        .filter(|&((i, j), _)| i < j)
+        .map(|(pair, &solution)| (pair, solution))
+        .collect();
+    let table = pairs;
+    let ambiguous = |s: &SecondSolution| s.ratio <= options.second_solution;
+    // Shares of ambiguous alignments, and the groups: union-find over unambiguous ones.
+    let mut degree = vec![(0usize, 0usize); n];
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    for &((i, j), solution) in &solved {
+        let amb = ambiguous(&solution);
+        for k in [i, j] {
+            degree[k].0 += amb as usize;
+            degree[k].1 += 1;
+        }
+        if !amb {
+            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
+    let mut sizes: BTreeMap<usize, usize> = BTreeMap::new();
+    for &r in &roots {
+        *sizes.entry(r).or_default() += 1;
+    }
+    // Largest first, then by the smallest member (a root is its component's smallest index).
+    let mut order: Vec<(usize, usize)> = sizes.iter().map(|(&r, &s)| (r, s)).collect();
+    order.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let number: BTreeMap<usize, usize> = order
+        .iter()
+        .enumerate()
+        .map(|(k, &(r, _))| (r, k + 1))
+        .collect();
+    let reference = order.first().map_or(0, |&(_, s)| s);
+    // Where the second solutions turn each shape, seen on its own outline (the offset of
+    // the pair into it), summed as unit vectors: per shape, and per group against the reference.
+    let unit = |offset: f64| {
+        let angle = std::f64::consts::TAU * offset;
+        (angle.cos(), angle.sin())
+    };
+    let mut turn = vec![(0.0, 0.0, 0usize); n];
+    let mut group_turn: BTreeMap<usize, (f64, f64, usize, usize)> = BTreeMap::new();
+    let reference_root = order.first().map_or(0, |&(r, _)| r);
+    for &((i, j), solution) in &solved {
+        for (from, to) in [(i, j), (j, i)] {
+            let into = table.get(from, to).expect("both ways stored");
+            let apart = roots[to] != reference_root && roots[from] == reference_root;
+            if apart {
+                let entry = group_turn.entry(roots[to]).or_default();
+                entry.3 += 1;
+            }
+            if !ambiguous(&solution) {
+                continue;
+            }
+            let (c, s) = unit(into.offset);
+            turn[to].0 += c;
+            turn[to].1 += s;
+            turn[to].2 += 1;
+            if apart {
+                let entry = group_turn.entry(roots[to]).or_default();
+                entry.0 += c;
+                entry.1 += s;
+                entry.2 += 1;
+            }
+        }
+    }
+    let length = |(c, s, k): (f64, f64, usize)| {
+        if k == 0 {
+            0.0
+        } else {
+            (c * c + s * s).sqrt() / k as f64
+        }
+    };
+    (0..n)
+        .map(|i| {
+            let (amb, total) = degree[i];
+            let ambiguity = amb as f64 / total.max(1) as f64;
+            let group = number[&roots[i]];
+            let size = sizes[&roots[i]];
+            let mut own: Vec<f64> = (0..n)
+                .filter(|&j| j != i)
+                .flat_map(|j| [disagreements.get(i, j), disagreements.get(j, i)])
+                .flatten()
+                .copied()
+                .collect();
+            let disagreement = median(&mut own);
+            let coherence = length(turn[i]);
+            let mut flags = Vec::new();
+            // A group other than the reference is apart from it when most of its alignments to
+            // the reference are ambiguous, all turning the group the same way: the world in
+            // which the group is turned is as consistent. (Everything ambiguous leaves only
+            // single shapes, and then each is judged on its own.)
+            let apart = group_turn.get(&roots[i]).is_some_and(|&(c, s, k, all)| {
+                k as f64 >= options.ambiguous_share * all as f64
+                    && length((c, s, k)) >= options.coherence
+            });
+            if group > 1 && size > 1 && reference > 1 && apart {
+                flags.push(Flag::GroupApart);
+            } else if total > 0
+                && ambiguity >= options.ambiguous_share
+                && coherence >= options.coherence
+            {
+                flags.push(Flag::Ambiguous);
+            }
+            if disagreement >= options.disagreement {
+                flags.push(Flag::Disagreeing);
+            }
+            ShapeTrust {
+                ambiguity,
+                coherence,
+                group,
+                disagreement,
+                flags,
+                reason: String::new(),
+            }
+        })
+        .collect()
+}
+
 /// Judges every shape of a run: the second solutions of its aligned pairs (on the shapes'
 /// signals, averaged down to [`TrustOptions::coarse_points`], DTW with `step_penalty`), its
 /// group, and its final maps' disagreement with their two-step routes; flags and reasons as
@@ -526,127 +677,9 @@ pub fn assess_trust(
         table.insert(j, i, back);
         shifts.insert((i, j), (best, solution));
     }
-    let ambiguous = |s: &SecondSolution| s.ratio <= options.second_solution;
-    // Shares of ambiguous alignments, and the groups: union-find over unambiguous ones.
-    let mut degree = vec![(0usize, 0usize); n];
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
-    for &((i, j), _, solution) in &solved {
-        let amb = ambiguous(&solution);
-        for k in [i, j] {
-            degree[k].0 += amb as usize;
-            degree[k].1 += 1;
-        }
-        if !amb {
-            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-            parent[a.max(b)] = a.min(b);
-        }
-    }
-    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
-    let mut sizes: BTreeMap<usize, usize> = BTreeMap::new();
-    for &r in &roots {
-        *sizes.entry(r).or_default() += 1;
-    }
-    // Largest first, then by the smallest member (a root is its component's smallest index).
-    let mut order: Vec<(usize, usize)> = sizes.iter().map(|(&r, &s)| (r, s)).collect();
-    order.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    let number: BTreeMap<usize, usize> = order
-        .iter()
-        .enumerate()
-        .map(|(k, &(r, _))| (r, k + 1))
-        .collect();
-    let reference = order.first().map_or(0, |&(_, s)| s);
-    // Where the second solutions turn each shape, seen on its own outline (the offset of
-    // the pair into it), summed as unit vectors: per shape, and per group against the reference.
-    let unit = |offset: f64| {
-        let angle = std::f64::consts::TAU * offset;
-        (angle.cos(), angle.sin())
-    };
-    let mut turn = vec![(0.0, 0.0, 0usize); n];
-    let mut group_turn: BTreeMap<usize, (f64, f64, usize, usize)> = BTreeMap::new();
-    let reference_root = order.first().map_or(0, |&(r, _)| r);
-    for &((i, j), _, solution) in &solved {
-        for (from, to) in [(i, j), (j, i)] {
-            let into = table.get(from, to).expect("both ways stored");
-            let apart = roots[to] != reference_root && roots[from] == reference_root;
-            if apart {
-                let entry = group_turn.entry(roots[to]).or_default();
-                entry.3 += 1;
-            }
-            if !ambiguous(&solution) {
-                continue;
-            }
-            let (c, s) = unit(into.offset);
-            turn[to].0 += c;
-            turn[to].1 += s;
-            turn[to].2 += 1;
-            if apart {
-                let entry = group_turn.entry(roots[to]).or_default();
-                entry.0 += c;
-                entry.1 += s;
-                entry.2 += 1;
-            }
-        }
-    }
-    let length = |(c, s, k): (f64, f64, usize)| {
-        if k == 0 {
-            0.0
-        } else {
-            (c * c + s * s).sqrt() / k as f64
-        }
-    };
     let disagreements: PairTable<f64> =
         final_maps.par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
-    let mut trusts: Vec<ShapeTrust> = (0..n)
-        .map(|i| {
-            let (amb, total) = degree[i];
-            let ambiguity = amb as f64 / total.max(1) as f64;
-            let group = number[&roots[i]];
-            let size = sizes[&roots[i]];
-            let mut own: Vec<f64> = (0..n)
-                .filter(|&j| j != i)
-                .flat_map(|j| [disagreements.get(i, j), disagreements.get(j, i)])
-                .flatten()
-                .copied()
-                .collect();
-            let disagreement = median(&mut own);
-            let coherence = length(turn[i]);
-            let mut flags = Vec::new();
-            // A group other than the reference is apart from it when most of its alignments to
-            // the reference are ambiguous, all turning the group the same way: the world in
-            // which the group is turned is as consistent. (Everything ambiguous leaves only
-            // single shapes, and then each is judged on its own.)
-            let apart = group_turn.get(&roots[i]).is_some_and(|&(c, s, k, all)| {
-                k as f64 >= options.ambiguous_share * all as f64
-                    && length((c, s, k)) >= options.coherence
-            });
-            if group > 1 && size > 1 && reference > 1 && apart {
-                flags.push(Flag::GroupApart);
-            } else if total > 0
-                && ambiguity >= options.ambiguous_share
-                && coherence >= options.coherence
-            {
-                flags.push(Flag::Ambiguous);
-            }
-            if disagreement >= options.disagreement {
-                flags.push(Flag::Disagreeing);
-            }
-            ShapeTrust {
-                ambiguity,
-                coherence,
-                group,
-                disagreement,
-                flags,
-                reason: String::new(),
-            }
-        })
-        .collect();
+    let mut trusts = judge(n, &table, &disagreements, options);
     // Reasons, with the landmark that would settle each ambiguity.
     let reasons: Vec<String> = (0..n)
         .into_par_iter()
@@ -693,6 +726,7 @@ pub fn assess_trust(
     Trust {
         shapes: trusts,
         pairs: table,
+        disagreements,
         congruent,
     }
 }

@@ -202,10 +202,15 @@ fn images_in_a_collection_with_invert() {
         let distance = hausdorff(&shape.contour, &polygon);
         assert!(distance <= 1.0, "{}: {distance}", shape.path.display());
     }
-    // Without `invert` the black ground is the shape: the whole image.
+    // Without `invert` the black ground would be the shape, the whole image: refused as an
+    // outline along the image border, naming the file and suggesting --invert.
     let png = dir.path().join("s0.png");
-    let whole = read_outline(&png, &LoadOptions::default()).unwrap();
-    assert!(whole.signed_area() > 0.99 * f64::from(SIZE * SIZE));
+    let error = read_outline(&png, &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("s0.png"), "{error}");
+    assert!(error.contains("image border"), "{error}");
+    assert!(error.contains("--invert"), "{error}");
     assert_eq!(
         read_silhouette(&png, true).unwrap(),
         collection.shapes[0].contour

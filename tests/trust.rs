@@ -8,11 +8,20 @@ mod common;
 use common::star;
 use contourmaps::{run, Collection, Features, Flag, InputShape, NoProgress, RunOptions};
 
-/// An outline r(t) = 3 + Σ harmonics, turned, scaled and re-started at `start`.
+/// An outline r(t) = 3 + Σ harmonics of 80 vertices, re-started at vertex `start`.
 fn outline(harmonics: &[(f64, f64, f64)], start: usize) -> contourmaps::Contour {
-    let radii: Vec<f64> = (0..80)
+    outline_of(harmonics, 80, start)
+}
+
+/// An outline r(t) = 3 + Σ harmonics of `vertices` vertices, re-started at vertex `start`.
+fn outline_of(
+    harmonics: &[(f64, f64, f64)],
+    vertices: usize,
+    start: usize,
+) -> contourmaps::Contour {
+    let radii: Vec<f64> = (0..vertices)
         .map(|k| {
-            let t = k as f64 / 80.0 * std::f64::consts::TAU;
+            let t = k as f64 / vertices as f64 * std::f64::consts::TAU;
             3.0 + harmonics
                 .iter()
                 .map(|&(order, amplitude, phase)| amplitude * (order * t + phase).cos())
@@ -91,8 +100,19 @@ fn outlines_without_symmetry_are_not_flagged() {
 
 #[test]
 fn a_collection_of_one_outline_says_so() {
+    // One outline copied, moved, scaled and turned (the same file copied, or frames of one
+    // picture). Not re-started: a start point a fraction of a sample away puts this
+    // three-lobed outline's curvature peaks between samples at 64 points, and such copies
+    // differ by up to 0.11 per point, above CONGRUENT_EXCESS (its doc).
     let shapes = (0..5)
-        .map(|s| outline(&[(1.0, 0.6, 0.0), (3.0, 0.4, 0.5)], 9 * s))
+        .map(|s| {
+            let v = s as f64;
+            outline(&[(1.0, 0.6, 0.0), (3.0, 0.4, 0.5)], 0).transformed(
+                0.7 * v,
+                1.0 + 0.5 * v,
+                nalgebra::Vector2::new(10.0 * v, -3.0 * v),
+            )
+        })
         .collect();
     let result = run(&collection(shapes), &options(), &NoProgress).unwrap();
     assert!(result.trust.congruent);

@@ -19,6 +19,10 @@ pub use paths::PathTrees;
 use rayon::prelude::*;
 use std::borrow::Cow;
 
+/// The default [`ImproveOptions::noise_resolution`]: 3 points at 256, a fraction of the
+/// perimeter.
+pub const NOISE_RESOLUTION: f64 = 3.0 / 256.0;
+
 /// Settings of Algorithm 1.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -44,18 +48,20 @@ pub struct ImproveOptions {
     ///
     /// Default value: 3.
     pub noise_tolerance: f64,
-    /// The maps' resolution as a fraction of the perimeter: a map whose LP cost is within it
-    /// also keeps its place, however many points there are. The front end cannot place a point
-    /// more finely than its signal resolves: curvature is smoothed over 1% of the perimeter
-    /// ([`crate::AlignOptions::smoothing`]), and two real outlines differ at that scale, so
-    /// right maps disagree by about twice that whatever the sampling. 3 points is 2.3% of the
-    /// perimeter at 128 points but 1.2% at 256 and 0.6% at 512, so without this floor the finer
-    /// samplings reroute right maps that the coarser keep, and the compositions add up their
-    /// errors (real outlines ended worse than their DTW maps at 256 points and better at 128,
-    /// docs/quality.md). The tolerance is the larger of the two. 0 leaves the tolerance in
-    /// points alone.
+    /// A floor on the noise tolerance in perimeter units: a map whose LP cost is within this
+    /// fraction of the perimeter also keeps its place, however many points there are. The
+    /// tolerance is the larger of the two. [`ImproveOptions::noise_tolerance`] is in points,
+    /// and points get finer as their number grows while the maps' noise does not: the front
+    /// end cannot place a point more finely than its signal resolves (curvature is smoothed
+    /// over a fixed fraction of the perimeter, [`crate::AlignOptions::smoothing`]). Without the
+    /// floor, 512 points keep only maps within 0.6% of the perimeter where 256 keep those within
+    /// 1.2%, and reroute right maps through compositions whose small errors add up. The
+    /// default is the tolerance at the 256 points the defaults were chosen at (3/256), so up to
+    /// 256 points nothing changes and above it the tolerance stays what it is at 256; a larger
+    /// floor (0.02, 5 points at 256) made `data/airplanes` and the planforms worse
+    /// (docs/quality.md). 0 leaves the tolerance in points alone.
     ///
-    /// Default value: 0.02.
+    /// Default value: 0.01171875 (3/256).
     pub noise_resolution: f64,
     /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
     /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
@@ -93,7 +99,7 @@ impl Default for ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
             noise_tolerance: 3.0,
-            noise_resolution: 0.02,
+            noise_resolution: NOISE_RESOLUTION,
             stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
