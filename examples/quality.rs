@@ -50,7 +50,7 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         .clone()
         .with_noise_tolerance(0.0)
         .with_noise_resolution(0.0);
-    // Before the tolerance had a floor in perimeter units (the defaults' behaviour until then).
+    // The tolerance in points alone (the defaults: ImproveOptions::noise_resolution is off).
     let points_only = plain.clone().with_noise_resolution(0.0);
     let floor = points_only.clone().with_noise_floor(Some(0.25));
     let curvature = |penalty| align(Features::Curvature, penalty);
@@ -388,13 +388,11 @@ fn unflagged() -> ShapeTrust {
 
 /// Main's defaults before issue 23 (configuration "before"): `--features auto` decided by the
 /// warp residual alone ([`choose`]), and the noise tolerance in points alone. Reuses the
-/// defaults' run where the choice and the tolerance are the same (at up to 256 points the
-/// defaults' tolerance floor, 3/256 of the perimeter, is at most 3 points).
+/// defaults' run where the choice is the same (the tolerance is: the defaults have no floor).
 fn before(
     collection: &contourmaps::Collection,
     options: &RunOptions,
     defaults: Option<RunResult>,
-    points: usize,
 ) -> contourmaps::Result<RunResult> {
     if let Some(result) = defaults {
         let front_end = result.front_end.as_ref().expect("a run has a front end");
@@ -403,7 +401,7 @@ fn before(
         } else {
             choose(&front_end.candidates)
         };
-        if chosen == front_end.features && points <= 256 {
+        if chosen == front_end.features && options.improve == result.options.improve {
             return Ok(result);
         }
         let align = options.align.clone().with_features(chosen);
@@ -490,7 +488,7 @@ fn main() {
         let mut defaults_run: Option<RunResult> = None;
         for (c, (config, options)) in configs.iter().enumerate() {
             let result = if *config == "before" {
-                before(&collection, options, defaults_run.take(), points)
+                before(&collection, options, defaults_run.take())
             } else {
                 run(&collection, options, &NoProgress)
             }

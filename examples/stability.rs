@@ -12,12 +12,12 @@
 //! - `before`: main's defaults before issue 23: `--features auto` decided by the warp
 //!   residual alone ([`contourmaps::front_end::choose`]; the DTW maps are computed again for
 //!   its choice where it differs) and the tolerance in points alone;
-//! - `points`: the tolerance in points alone (3 points, `--noise-resolution 0`);
-//! - `floor_0.02`: at least 0.02 of the perimeter (`--noise-resolution 0.02`);
-//! - `floor_256`: at least 3/256 of the perimeter (the defaults: 3 points at 256);
-//! - `floor_0.008`: at least 0.008 of the perimeter (2 points at 256);
-//! - `perimeter_256`: 3/256 of the perimeter at every point count (`--noise-tolerance 0
-//!   --noise-resolution 0.01171875`);
+//! - `points`: the tolerance in points alone (3 points, `--noise-resolution 0`: the defaults);
+//! - `floor_F`: at least the fraction F of the perimeter (`--noise-resolution F`), e.g.
+//!   `floor_0.02`;
+//! - `floor_256`: at least 3/256 of the perimeter (3 points at 256; acts only above 256);
+//! - `perimeter_F`: the fraction F of the perimeter at every point count
+//!   (`--noise-tolerance 0 --noise-resolution F`); `perimeter_256` is F = 3/256;
 //!
 //! Writes `stability.csv` (one row per collection, point count and rule) into DIR (default
 //! `stability/`) and prints, per rule and point count, the mean landmark error of the DTW and
@@ -35,17 +35,29 @@ use std::path::PathBuf;
 /// The rule's Algorithm 1 options.
 fn rule(name: &str) -> ImproveOptions {
     let defaults = ImproveOptions::default();
+    let fraction = |text: &str| -> f64 {
+        text.parse()
+            .ok()
+            .filter(|f: &f64| f.is_finite() && *f >= 0.0)
+            .unwrap_or_else(|| panic!("rule {name:?}: {text:?} is not a fraction"))
+    };
     match name {
         "points" | "before" => defaults.with_noise_resolution(0.0),
-        "floor_0.008" => defaults.with_noise_resolution(0.008),
-        "floor_0.02" => defaults.with_noise_resolution(0.02),
         "floor_256" => defaults.with_noise_resolution(3.0 / 256.0),
         "perimeter_256" => defaults
             .with_noise_tolerance(0.0)
             .with_noise_resolution(3.0 / 256.0),
-        other => panic!(
-            "unknown rule {other:?}: before, points, floor_0.02, floor_0.008, floor_256, perimeter_256"
-        ),
+        other => {
+            if let Some(f) = other.strip_prefix("floor_") {
+                defaults.with_noise_resolution(fraction(f))
+            } else if let Some(f) = other.strip_prefix("perimeter_") {
+                defaults
+                    .with_noise_tolerance(0.0)
+                    .with_noise_resolution(fraction(f))
+            } else {
+                panic!("unknown rule {other:?}: before, points, floor_F, floor_256, perimeter_F, perimeter_256")
+            }
+        }
     }
 }
 
@@ -69,7 +81,7 @@ fn errors(result: &RunResult) -> (f64, f64, bool) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut points = vec![64, 128, 256, 512];
-    let mut rules: Vec<String> = ["before", "floor_0.02", "floor_256", "perimeter_256"]
+    let mut rules: Vec<String> = ["before", "points", "floor_256", "floor_0.02"]
         .map(String::from)
         .to_vec();
     let mut out = PathBuf::from("stability");
@@ -151,6 +163,7 @@ fn main() {
                     Some((p, m)) if rule_name == "before" => (p, m),
                     _ => (&prepared, &matching),
                 };
+                let front_end = matching.front_end.features.name();
                 let result = run_on_maps(
                     prepared.clone(),
                     matching.maps.clone(),
@@ -169,7 +182,7 @@ fn main() {
                 let _ = writeln!(
                     table,
                     "{name},{n_points},{rule_name},{},{landmarks},{initial},{last},{},{changed},{}",
-                    matching.front_end.features.name(),
+                    front_end,
                     result.improvement.iterations.len(),
                     result.trust.flagged_count(),
                 );

@@ -119,9 +119,9 @@ struct OptimizeArgs {
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
     /// Also keep a map whose LP cost is within this fraction of the perimeter, at any point
-    /// count (default 3/256: 3 points at 256; 0: the tolerance in points alone; with
-    /// --noise-tolerance 0 it gives the paper's Algorithm 1).
-    #[arg(long, default_value_t = contourmaps::consistency::NOISE_RESOLUTION, value_name = "FRACTION")]
+    /// count (0, the default: the tolerance in points alone; with --noise-tolerance 0 it gives
+    /// the paper's Algorithm 1).
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
     noise_resolution: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]

@@ -19,10 +19,6 @@ pub use paths::PathTrees;
 use rayon::prelude::*;
 use std::borrow::Cow;
 
-/// The default [`ImproveOptions::noise_resolution`]: 3 points at 256, a fraction of the
-/// perimeter.
-pub const NOISE_RESOLUTION: f64 = 3.0 / 256.0;
-
 /// Settings of Algorithm 1.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -49,19 +45,19 @@ pub struct ImproveOptions {
     /// Default value: 3.
     pub noise_tolerance: f64,
     /// A floor on the noise tolerance in perimeter units: a map whose LP cost is within this
-    /// fraction of the perimeter also keeps its place, however many points there are. The
+    /// fraction of the perimeter also keeps its place, however many points there are; the
     /// tolerance is the larger of the two. [`ImproveOptions::noise_tolerance`] is in points,
-    /// and points get finer as their number grows while the maps' noise does not: the front
-    /// end cannot place a point more finely than its signal resolves (curvature is smoothed
-    /// over a fixed fraction of the perimeter, [`crate::AlignOptions::smoothing`]). Without the
-    /// floor, 512 points keep only maps within 0.6% of the perimeter where 256 keep those within
-    /// 1.2%, and reroute right maps through compositions whose small errors add up. The
-    /// default is the tolerance at the 256 points the defaults were chosen at (3/256), so up to
-    /// 256 points nothing changes and above it the tolerance stays what it is at 256; a larger
-    /// floor (0.02, 5 points at 256) made `data/airplanes` and the planforms worse
-    /// (docs/quality.md). 0 leaves the tolerance in points alone.
+    /// which get finer as their number grows, while the front end's resolution is a fixed
+    /// fraction of the perimeter ([`crate::AlignOptions::smoothing`]); a floor keeps finer
+    /// samplings from rerouting right maps that coarser ones keep. Off by default: on every
+    /// family with truth measured at 64–512 points (docs/quality.md, collections left worse
+    /// than their input) no floor turned a collection that ended worse than its DTW maps into
+    /// one that did not, and each floor cost the planforms at the point counts where it acts:
+    /// 0.02 (5 points at 256) took `data/airplanes` from 0.0035 to 0.0043 at 256 points, 3/256
+    /// (3 points at 256, acting only above 256) from 0.0026 to 0.0033 at 512. 0 leaves the
+    /// tolerance in points alone.
     ///
-    /// Default value: 0.01171875 (3/256).
+    /// Default value: 0 (off).
     pub noise_resolution: f64,
     /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
     /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
@@ -99,7 +95,7 @@ impl Default for ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
             noise_tolerance: 3.0,
-            noise_resolution: NOISE_RESOLUTION,
+            noise_resolution: 0.0,
             stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
