@@ -25,8 +25,8 @@ use contourmaps::consistency::consensus::disagreements;
 use contourmaps::front_end::choose;
 use contourmaps::render::{category, cumulative, LineChart, Series};
 use contourmaps::{
-    load_collection, run, Accuracy, AlignOptions, Features, ImproveOptions, LoadOptions, Method,
-    NoProgress, RunOptions, RunResult, ShapeTrust, TrustOptions,
+    load_collection, run, Accuracy, AlignOptions, ElasticOptions, Features, ImproveOptions,
+    LoadOptions, Method, NoProgress, Refine, RunOptions, RunResult, ShapeTrust, TrustOptions,
 };
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -89,7 +89,23 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
         ),
         (
             "auto + step penalty 2",
-            with(align(Features::Auto, 2.0), plain),
+            with(align(Features::Auto, 2.0), plain.clone()),
+        ),
+        (
+            "auto + step penalty 2 + elastic",
+            with(
+                align(Features::Auto, 2.0).with_refine(Refine::Elastic),
+                plain.clone(),
+            ),
+        ),
+        (
+            "auto + step penalty 2 + elastic, every pair",
+            with(
+                align(Features::Auto, 2.0)
+                    .with_refine(Refine::Elastic)
+                    .with_elastic(ElasticOptions::default().with_warp_check(false)),
+                plain,
+            ),
         ),
         // Main's defaults before issue 23: auto decided by the warp residual alone
         // (front_end::choose), the tolerance in points alone. Run after the defaults, whose
@@ -284,13 +300,17 @@ fn wrong_part(values: &[f64], limit: f64) -> f64 {
 
 /// The mean error of the right maps (error < `limit`) alone.
 fn right_mean(values: &[f64], limit: f64) -> f64 {
-    mean(
-        &values
-            .iter()
-            .copied()
-            .filter(|&e| e < limit)
-            .collect::<Vec<_>>(),
-    )
+    mean(&right(values, limit))
+}
+
+/// The right maps' errors (error < `limit`).
+fn right(values: &[f64], limit: f64) -> Vec<f64> {
+    values.iter().copied().filter(|&e| e < limit).collect()
+}
+
+/// The median error of the right maps (error < `limit`) alone.
+fn right_median(values: &[f64], limit: f64) -> f64 {
+    median(&right(values, limit))
 }
 
 /// The flags against the truth on one collection: (wrong final maps, of them touching a
@@ -455,7 +475,8 @@ fn main() {
         "collection,configuration,maps,landmarks,error_initial,error_final,below_0_05_initial,\
          below_0_05_final,wrong_part_initial,wrong_part_final,right_mean_initial,\
          right_mean_final,label_error_initial,label_error_final,consistency_initial,\
-         consistency_final,seconds,front_end,wrong_final_maps,wrong_maps_flagged,\
+         consistency_final,seconds,front_end,error_median_initial,error_median_final,\
+         right_median_initial,right_median_final,wrong_final_maps,wrong_maps_flagged,\
          shapes_flagged,flagged_with_wrong_maps\n",
     );
     let mut analysis_csv = String::from(
@@ -552,7 +573,7 @@ fn main() {
             }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
@@ -568,6 +589,10 @@ fn main() {
                 row.consistency.1,
                 row.seconds,
                 result.front_end.as_ref().map_or("", |f| f.features.name()),
+                median(&row.errors_initial),
+                median(&row.errors_final),
+                right_median(&row.errors_initial, 0.05),
+                right_median(&row.errors_final, 0.05),
                 score.0,
                 score.1,
                 score.2,
@@ -606,6 +631,27 @@ fn main() {
             rows.len(),
             m(&|r| r.seconds),
             score.2,
+        );
+    }
+    println!();
+    println!("Every map of the collections pooled (initial maps → final maps):");
+    println!();
+    println!("| configuration | maps | all maps, mean | all maps, median | maps < 0.05 | right maps (< 0.05), mean | right maps, median |");
+    println!("|---|---|---|---|---|---|---|");
+    for ((config, _), (initial, last)) in configs.iter().zip(&pooled) {
+        println!(
+            "| {config} | {} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.4} → {:.4} | {:.4} → {:.4} |",
+            last.len(),
+            mean(initial),
+            mean(last),
+            median(initial),
+            median(last),
+            100.0 * below(initial, 0.05),
+            100.0 * below(last, 0.05),
+            right_mean(initial, 0.05),
+            right_mean(last, 0.05),
+            right_median(initial, 0.05),
+            right_median(last, 0.05),
         );
     }
     if grid {

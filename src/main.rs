@@ -9,7 +9,7 @@ use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg
 use contourmaps::{
     check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
     shapes_from_points, write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions,
-    MapCollection, Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    MapCollection, Method, Metric, Prepared, Progress, Refine, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -77,6 +77,28 @@ struct InputArgs {
     /// along its shortest path. For collections of hundreds of shapes or more.
     #[arg(long, value_name = "K")]
     neighbors: Option<usize>,
+    /// Refine each pair's DTW maps once the front end is chosen: `elastic` moves every point
+    /// to where the outlines' own shape puts it (the square-root-velocity distance after the
+    /// best rotation, in a band around the DTW path) and writes an elastic_cost column.
+    #[arg(long, value_enum, default_value_t = RefineArg::None)]
+    refine: RefineArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum RefineArg {
+    /// DTW's maps as they are.
+    None,
+    /// The elastic refinement (docs/elastic.md).
+    Elastic,
+}
+
+impl RefineArg {
+    fn refine(self) -> Refine {
+        match self {
+            RefineArg::None => Refine::None,
+            RefineArg::Elastic => Refine::Elastic,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -318,7 +340,7 @@ impl OptimizeArgs {
                     .with_solver(solver)
                     .with_generation(self.lp_generate),
             );
-        options.validate().map_err(cli_error)?;
+        options.validate()?;
         Ok(options)
     }
 }
@@ -331,6 +353,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_refine(self.refine.refine())
     }
 
     fn run_options(&self, improve: ImproveOptions) -> Result<RunOptions> {
@@ -338,7 +361,7 @@ impl InputArgs {
             .with_align(self.align_options())
             .with_neighbors(self.neighbors)
             .with_improve(improve);
-        options.validate().map_err(cli_error)?;
+        options.validate()?;
         Ok(options)
     }
 
@@ -348,7 +371,7 @@ impl InputArgs {
             .with_skip_bad(self.skip_bad)
             .with_invert(self.invert)
             .with_recursive(self.recursive);
-        let collection = load_collection(&self.dir, &load).map_err(cli_error)?;
+        let collection = load_collection(&self.dir, &load)?;
         let skipped = collection
             .skipped
             .iter()
@@ -364,43 +387,29 @@ impl InputArgs {
     }
 }
 
-/// The flag that sets a library option, for error messages in the user's words.
-fn flag(option: &str) -> &str {
-    match option {
-        "AlignOptions::points" => "--points",
-        "AlignOptions::smoothing" => "--smoothing",
-        "AlignOptions::step_penalty" => "--step-penalty",
-        "RunOptions::neighbors" => "--neighbors",
-        "ImproveOptions::consistency_threshold" => "--threshold",
-        "ImproveOptions::noise_tolerance" => "--noise-tolerance",
-        "ImproveOptions::noise_resolution" => "--noise-resolution",
-        "ImproveOptions::stall_tolerance" => "--stall-tolerance",
-        "ImproveOptions::noise_floor" => "--noise-floor",
-        "ImproveOptions::method" => "--method",
-        "RenderOptions::pairs" => "--pair",
-        other => other,
-    }
-}
+/// The flags that set library options, for error messages in the user's words.
+const FLAGS: [(&str, &str); 13] = [
+    ("AlignOptions::points", "--points"),
+    ("AlignOptions::smoothing", "--smoothing"),
+    ("AlignOptions::step_penalty", "--step-penalty"),
+    ("RunOptions::neighbors", "--neighbors"),
+    ("ImproveOptions::consistency_threshold", "--threshold"),
+    ("ImproveOptions::noise_tolerance", "--noise-tolerance"),
+    ("ImproveOptions::noise_resolution", "--noise-resolution"),
+    ("ImproveOptions::stall_tolerance", "--stall-tolerance"),
+    ("ImproveOptions::noise_floor", "--noise-floor"),
+    ("ImproveOptions::method", "--method"),
+    ("RenderOptions::pairs", "--pair"),
+    ("LoadOptions::recursive", "--recursive"),
+    ("LoadOptions::invert", "--invert"),
+];
 
-/// A library error in the command line's words: options named by their flags, and the flag
-/// that would help where there is one.
-fn cli_error(error: contourmaps::Error) -> anyhow::Error {
-    match error {
-        contourmaps::Error::InvalidOption { option, reason } => {
-            anyhow::anyhow!("invalid {}: {reason}", flag(option))
-        }
-        contourmaps::Error::TooFewShapes {
-            folder,
-            found,
-            unread_subfolders,
-        } if unread_subfolders > 0 => anyhow::anyhow!(
-            "{}: found {}, need at least 3; it has {} that were not read: add --recursive to read them",
-            folder.display(),
-            count(found, "shape"),
-            count(unread_subfolders, "subfolder"),
-        ),
-        other => anyhow::Error::new(other),
-    }
+/// `text` with every library option it names replaced by its flag: errors in the user's
+/// words.
+fn in_flags(text: &str) -> String {
+    FLAGS.iter().fold(text.to_string(), |text, (option, flag)| {
+        text.replace(option, flag)
+    })
 }
 
 /// "1 round", "3 rounds".
@@ -464,7 +473,7 @@ fn check_lp_export(method: Method) -> Result<()> {
 
 /// A staging folder for `out`, which must not be or hold any of `inputs`.
 fn stage(out: &Path, inputs: &[&Path]) -> Result<Staging> {
-    Staging::new(out, inputs).map_err(cli_error)
+    Ok(Staging::new(out, inputs)?)
 }
 
 /// The files and folders `improve` and `eval` read.
@@ -513,7 +522,7 @@ fn finish_run(
         let options = RenderOptions::default()
             .with_transfer(output.transfer)
             .with_pairs(output.pair.clone());
-        render_run(result, &options, &staging, &bars).map_err(cli_error)?;
+        render_run(result, &options, &staging, &bars)?;
     }
     let out = staging.target().to_path_buf();
     staging.commit()?;
@@ -571,21 +580,20 @@ fn run(args: &RunArgs) -> Result<()> {
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, skipped) = args.input.load()?;
     let names: Vec<String> = collection.shapes.iter().map(|s| s.name.clone()).collect();
-    check_pair_names(&names, &args.output.pair).map_err(cli_error)?;
-    let result = contourmaps::run(&collection, &options, &Bars::new()).map_err(cli_error)?;
+    check_pair_names(&names, &args.output.pair)?;
+    let result = contourmaps::run(&collection, &options, &Bars::new())?;
     finish_run(&result, staging, &skipped, &args.output)
 }
 
 fn maps(args: &MapsArgs) -> Result<()> {
     let options = args.input.align_options();
-    options.validate().map_err(cli_error)?;
+    options.validate()?;
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, _) = args.input.load()?;
     let mut prepared = contourmaps::prepare(&collection, &options);
     let pairs = contourmaps::neighbor_pairs(&prepared.shapes, args.input.neighbors);
-    let matching = contourmaps::match_pairs(&mut prepared.shapes, &pairs, &options, &Bars::new())
-        .map_err(cli_error)?;
+    let matching = contourmaps::match_pairs(&mut prepared.shapes, &pairs, &options, &Bars::new())?;
     write_matching(&prepared.shapes, &matching, &staging)?;
     staging.commit()?;
     eprintln!(
@@ -622,9 +630,9 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let staging = stage(&args.out, &inputs)?;
     let (prepared, maps) = read_points_and_maps(&args.points, &args.maps, args.truth.as_deref())?;
     let names: Vec<String> = prepared.shapes.iter().map(|s| s.name.clone()).collect();
-    check_pair_names(&names, &args.output.pair).map_err(cli_error)?;
+    check_pair_names(&names, &args.output.pair)?;
     check_improvable(&maps, &names, &args.maps)?;
-    let result = run_on_maps(prepared, maps, None, &options, &Bars::new()).map_err(cli_error)?;
+    let result = run_on_maps(prepared, maps, None, &options, &Bars::new())?;
     finish_run(&result, staging, &[], &args.output)
 }
 
@@ -663,8 +671,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, _) = args.input.load()?;
-    let comparisons =
-        contourmaps::compare(&collection, &options, &Bars::new()).map_err(cli_error)?;
+    let comparisons = contourmaps::compare(&collection, &options, &Bars::new())?;
     write_compare(&comparisons, &staging)?;
     if let Some(chart) = compare_chart(&comparisons) {
         staging.write("compare.png", &chart.to_image(640, 480).to_png())?;
@@ -691,7 +698,7 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", in_flags(&format!("{err:#}")));
             ExitCode::FAILURE
         }
     }

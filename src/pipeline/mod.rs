@@ -119,7 +119,8 @@ impl RunOptions {
 pub struct Timings {
     /// Resampling and curvature.
     pub prepare: f64,
-    /// Pairwise cyclic DTW.
+    /// The matching stage: pairwise cyclic DTW, the front-end choice and any
+    /// [`crate::AlignOptions::refine`].
     pub dtw: f64,
     /// Algorithm 1.
     pub optimize: f64,
@@ -140,6 +141,12 @@ pub struct RunResult {
     pub initial: MapCollection,
     /// Each input map's own alignment cost, when known (the DTW cost).
     pub alignment_costs: Option<PairTable<f64>>,
+    /// Each aligned pair's elastic distance when the maps were refined
+    /// ([`Matching::elastic_costs`]).
+    pub elastic_costs: Option<PairTable<f64>>,
+    /// Whether each aligned pair's maps are its refined ones, when the maps were refined
+    /// ([`Matching::refined`]).
+    pub refined: Option<PairTable<bool>>,
     /// Algorithm 1's result.
     pub improvement: Improvement,
     /// For a sparse map graph, every pair's final map
@@ -208,6 +215,8 @@ pub fn run(
     result.timings.prepare = prepare_seconds;
     result.timings.dtw = dtw_seconds;
     result.front_end = Some(matching.front_end);
+    result.elastic_costs = matching.elastic_costs;
+    result.refined = matching.refined;
     Ok(result)
 }
 
@@ -311,6 +320,8 @@ pub fn run_on_maps(
         metrics,
         initial,
         alignment_costs,
+        elastic_costs: None,
+        refined: None,
         improvement,
         completed,
         accuracy,
@@ -361,6 +372,8 @@ pub fn compare(
                 progress,
             )?;
             result.front_end = Some(matching.front_end.clone());
+            result.elastic_costs = matching.elastic_costs.clone();
+            result.refined = matching.refined.clone();
             Ok(Comparison {
                 method,
                 result,
