@@ -683,7 +683,8 @@ fn rotation_field(
         .collect()
 }
 
-/// Refines one pair's DTW maps elastically (see the [module documentation](self)).
+/// Refines one pair's DTW maps elastically (the distance, discretisation and alternation of
+/// src/elastic.rs's module documentation; docs/method.md).
 ///
 /// # Arguments
 /// * `a`, `b` — the two outlines' points (closed, any lengths N, M ≥ 3; the pipeline's are
@@ -697,7 +698,9 @@ fn rotation_field(
 /// orientation or an outline has zero length (then the DTW maps are best kept).
 ///
 /// # Complexity
-/// See the [module documentation](self#complexity).
+/// O(N · W) time and memory per pass, W = 2 · ⌈band · M⌉ + 1 plus the width of DTW's runs
+/// ([`ElasticOptions::band`]), times [`ElasticOptions::alternations`]: the order of one linear
+/// DTW (figures in `benches/elastic.rs` and docs/elastic.md).
 pub fn refine_pair(
     a: &[Point2<f64>],
     b: &[Point2<f64>],
