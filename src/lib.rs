@@ -87,6 +87,7 @@ mod progress;
 pub mod render;
 mod resample;
 mod structure;
+mod trust;
 
 pub use align::{align, AlignOptions, PairAlignment};
 pub use collection::MapCollection;
@@ -121,6 +122,10 @@ pub use pipeline::{
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
+pub use trust::{
+    assess_trust, settling_landmark, Flag, SecondSolution, ShapeTrust, Trust, TrustOptions,
+    CONGRUENT_EXCESS,
+};
 
 /// The README's Rust example, compiled and run as a doctest so that it cannot go stale.
 #[cfg(doctest)]

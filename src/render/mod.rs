@@ -77,7 +77,9 @@ use crate::{Error, PairTable, Progress, Result};
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct RenderOptions {
-    /// How many pairs get a transfer picture, chosen by how much their error changed.
+    /// How many pairs get a transfer picture, chosen by how much their error changed; besides
+    /// them, one pair onto each shape flagged for checking. 0 draws only
+    /// [`RenderOptions::pairs`].
     ///
     /// Default value: 12.
     pub transfer: usize,
@@ -141,8 +143,9 @@ fn change(result: &RunResult, s: usize, t: usize) -> f64 {
 }
 
 /// The (source, target) pairs that get a transfer picture: the `options.transfer` pairs whose
-/// error changed most (see [`transfer`]; ties by source then target name), then
-/// `options.pairs`, without repeats.
+/// error changed most (see [`transfer`]; ties by source then target name), then (unless
+/// `options.transfer` is 0) one pair onto each shape flagged for checking ([`crate::Trust`])
+/// that is not yet a target, then `options.pairs`, without repeats.
 ///
 /// # Errors
 /// [`Error::InvalidOption`] (`--pair`) when a requested pair names an unknown shape, the same
@@ -158,11 +161,25 @@ pub fn transfer_pairs(result: &RunResult, options: &RenderOptions) -> Result<Vec
         .collect();
     // Shapes are sorted by name, so index order is name order.
     ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut pairs: Vec<(usize, usize)> = ranked
-        .into_iter()
-        .take(options.transfer)
-        .map(|(_, s, t)| (s, t))
+    // Every flagged shape is shown, as the target of its pair that changed most (or, when
+    // nothing changed, of its first), besides the pairs that changed most.
+    let flagged: Vec<usize> = (0..n)
+        .filter(|&k| result.trust.shapes.get(k).is_some_and(|t| t.flagged()))
         .collect();
+    let mut pairs: Vec<(usize, usize)> = ranked
+        .iter()
+        .take(options.transfer)
+        .map(|&(_, s, t)| (s, t))
+        .collect();
+    // `transfer` 0 asks for no chosen pictures, only `pairs`.
+    for &k in flagged.iter().filter(|_| options.transfer > 0) {
+        if pairs.iter().any(|&(_, t)| t == k) {
+            continue;
+        }
+        if let Some(&(_, s, t)) = ranked.iter().find(|&&(_, _, t)| t == k) {
+            pairs.push((s, t));
+        }
+    }
     let names: Vec<String> = result.shapes.iter().map(|s| s.name.clone()).collect();
     check_pair_names(&names, &options.pairs)?;
     let find = |name: &str| {
