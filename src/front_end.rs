@@ -31,6 +31,45 @@ pub struct FrontEnd {
     /// Under [`Features::Auto`], every candidate's score, in [`Features::CANDIDATES`] order;
     /// empty when the front end was given.
     pub candidates: Vec<Candidate>,
+    /// Under [`Features::Auto`], the share of shapes that are *self-ambiguous*: turned to their
+    /// own second solution they match themselves as well as they match the median other shape
+    /// (a half-turn symmetry, or a part like another part). At [`SELF_AMBIGUOUS_SHARE`] or
+    /// more, the warp residual cannot see which of two solutions a map took (a half-turn is a
+    /// rigid motion, which every warp explains), so it does not decide alone: curvature, the
+    /// paper's front end, is kept. 0 when the front end was given.
+    pub self_ambiguous: f64,
+}
+
+/// The share of self-ambiguous shapes ([`FrontEnd::self_ambiguous`]) from which
+/// [`Features::Auto`] keeps curvature whatever the warp residuals say.
+pub const SELF_AMBIGUOUS_SHARE: f64 = 0.5;
+
+/// The share of shapes that are self-ambiguous ([`FrontEnd::self_ambiguous`]), judged on
+/// every shape's curvature signal over the pairs a run aligns, as [`Features::Auto`] measures
+/// it in [`crate::match_pairs`].
+///
+/// # Complexity
+/// One cyclic DTW per shape against itself turned, on the pairs' signals (see `trust`).
+pub fn self_ambiguous_share(
+    curvature: &[&crate::features::Signal],
+    pairs: &[(usize, usize)],
+    step_penalty: f64,
+) -> f64 {
+    let twins = crate::trust::self_ambiguous_signals(curvature, pairs, step_penalty);
+    twins.iter().filter(|&&t| t).count() as f64 / curvature.len().max(1) as f64
+}
+
+/// The front end [`Features::Auto`] keeps given the candidates' scores and the collection's
+/// [`self_ambiguous_share`]: curvature from [`SELF_AMBIGUOUS_SHARE`] on, else [`choose`].
+///
+/// # Panics
+/// When `candidates` is empty.
+pub fn choose_front_end(candidates: &[Candidate], self_ambiguous: f64) -> Features {
+    if self_ambiguous >= SELF_AMBIGUOUS_SHARE {
+        Features::CANDIDATES[0]
+    } else {
+        choose(candidates)
+    }
 }
 
 /// The front end [`Features::Auto`] keeps: the first candidate (curvature) unless the

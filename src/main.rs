@@ -148,6 +148,11 @@ struct OptimizeArgs {
     /// Algorithm 1, which reroutes every map along its shortest path).
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
+    /// Also keep a map whose LP cost is within this fraction of the perimeter, at any point
+    /// count (0, the default: the tolerance in points alone; with --noise-tolerance 0 it gives
+    /// the paper's Algorithm 1).
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
+    noise_resolution: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
     stall_tolerance: f64,
@@ -170,7 +175,8 @@ struct OutputArgs {
     /// Skip the pictures (plots/, transfer/, report.html).
     #[arg(long)]
     no_render: bool,
-    /// How many label-transfer pictures to draw (the pairs whose error changed most).
+    /// How many label-transfer pictures to draw (the pairs whose error changed most), plus one
+    /// onto each shape to check; 0 draws only the --pair ones.
     #[arg(long, default_value_t = 12)]
     transfer: usize,
     /// Also draw the label transfer from shape A to shape B (repeatable), e.g. `--pair a,b`.
@@ -351,6 +357,7 @@ impl OptimizeArgs {
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
             .with_noise_tolerance(self.noise_tolerance)
+            .with_noise_resolution(self.noise_resolution)
             .with_stall_tolerance(self.stall_tolerance)
             .with_lp(
                 LpOptions::default()
@@ -406,7 +413,7 @@ impl InputArgs {
 }
 
 /// The flags that set library options, for error messages in the user's words.
-const FLAGS: [(&str, &str); 16] = [
+const FLAGS: [(&str, &str); 17] = [
     ("AlignOptions::points", "--points"),
     ("AlignOptions::smoothing", "--smoothing"),
     ("AlignOptions::step_penalty", "--step-penalty"),
@@ -415,6 +422,7 @@ const FLAGS: [(&str, &str); 16] = [
     ("RunOptions::neighbors", "--neighbors"),
     ("ImproveOptions::consistency_threshold", "--threshold"),
     ("ImproveOptions::noise_tolerance", "--noise-tolerance"),
+    ("ImproveOptions::noise_resolution", "--noise-resolution"),
     ("ImproveOptions::stall_tolerance", "--stall-tolerance"),
     ("ImproveOptions::noise_floor", "--noise-floor"),
     ("ImproveOptions::method", "--method"),
@@ -544,12 +552,15 @@ fn finish_run(
         .with_export_lp(output.export_lp);
     let out = staging.target().to_path_buf();
     write_run_folder(result, staging, skipped, &options, &Bars::new())?;
+    if let Some(warning) = result.trust.warning() {
+        eprintln!("warning: {warning}");
+    }
     let rows = &result.improvement.iterations;
     let features = result.front_end.as_ref().map_or(String::new(), |f| {
         format!("features {}, ", front_end_text(f))
     });
     eprintln!(
-        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}{}; wrote {}",
+        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}{}, {} to check; wrote {}",
         count(result.shapes.len(), "shape"),
         result.options.improve.method.name(),
         result.improvement.stop.as_str(),
@@ -557,6 +568,7 @@ fn finish_run(
         rows[0].consistency,
         rows.last().expect("one row").consistency,
         anchors_text(result),
+        count(result.trust.flagged_count(), "shape"),
         out.display()
     );
     Ok(())
@@ -608,7 +620,15 @@ fn front_end_text(front_end: &FrontEnd) -> String {
         .iter()
         .map(|c| format!("{} {:.3}", c.features.name(), c.residual))
         .collect();
-    format!("{name} (auto: warp residual {})", scores.join(", "))
+    let twins = if front_end.self_ambiguous >= contourmaps::front_end::SELF_AMBIGUOUS_SHARE {
+        format!(
+            "; kept curvature: {:.0}% of the shapes are their own near twins",
+            100.0 * front_end.self_ambiguous
+        )
+    } else {
+        String::new()
+    };
+    format!("{name} (auto: warp residual {}{twins})", scores.join(", "))
 }
 
 fn run(args: &RunArgs) -> Result<()> {

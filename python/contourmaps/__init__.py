@@ -225,12 +225,13 @@ def _morphometrics(reference: Any, tps_points: Any) -> Tuple[Optional[str], int]
 
 def _improve_args(method: Any, max_iter: Any, threshold: Any, noise_tolerance: Any,
                   stall_tolerance: Any, lp_solver: Any, lp_generate: Any,
-                  noise_floor: Any) -> Dict[str, Any]:
+                  noise_floor: Any, noise_resolution: Any = 0.0) -> Dict[str, Any]:
     return {
         "method": _choice(method, "method"),
         "max_iter": _count(max_iter, "max_iter"),
         "threshold": _number(threshold, "threshold"),
         "noise_tolerance": _number(noise_tolerance, "noise_tolerance"),
+        "noise_resolution": _number(noise_resolution, "noise_resolution"),
         "stall_tolerance": _number(stall_tolerance, "stall_tolerance"),
         "lp_solver": _choice(lp_solver, "lp_solver"),
         "lp_generate": bool(lp_generate),
@@ -624,10 +625,10 @@ class Collection:
             step_penalty: float = 2.0, reflections: bool = False, refine: str = "none",
             anchors: Sequence[str] = (), neighbors: Optional[int] = None, method: str = "lp",
             max_iter: int = 10, threshold: float = 1e-3, noise_tolerance: float = 3.0,
-            stall_tolerance: float = 1e-3, lp_solver: str = "native",
-            lp_generate: bool = False, noise_floor: Optional[float] = None,
-            reference: Optional[str] = None, tps_points: int = 64,
-            threads: Optional[int] = None) -> Result:
+            noise_resolution: float = 0.0, stall_tolerance: float = 1e-3,
+            lp_solver: str = "native", lp_generate: bool = False,
+            noise_floor: Optional[float] = None, reference: Optional[str] = None,
+            tps_points: int = 64, threads: Optional[int] = None) -> Result:
         """Run the whole method: resample, match every pair (or a neighbour graph), improve
         the maps by Algorithm 1, evaluate against labels and landmarks.
 
@@ -656,6 +657,8 @@ class Collection:
             max_iter: most rounds of Algorithm 1.
             threshold: stop when the mean 3-cycle cost falls below this.
             noise_tolerance: keep a map whose LP cost is within this many points' spacing.
+            noise_resolution: a floor on that tolerance as a fraction of the perimeter (0:
+                off; ``--noise-resolution``).
             stall_tolerance: stop when a round lowers the mean 3-cycle cost by less than
                 this fraction.
             lp_solver: ``"native"``, ``"clarabel"`` or ``"microlp"``.
@@ -676,7 +679,7 @@ class Collection:
         align = _align_args(points, smoothing, features, step_penalty, reflections, refine,
                             anchors)
         improve = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
-                                lp_solver, lp_generate, noise_floor)
+                                lp_solver, lp_generate, noise_floor, noise_resolution)
         native = self._native.run(align, _count(neighbors, "neighbors", optional=True),
                                   improve, _morphometrics(reference, tps_points),
                                   _threads(threads))
@@ -690,10 +693,10 @@ class Collection:
 def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequence[str]] = None,
             labels: Any = None, landmarks: Any = None, method: str = "lp", max_iter: int = 10,
             threshold: float = 1e-3, noise_tolerance: float = 3.0,
-            stall_tolerance: float = 1e-3, lp_solver: str = "native",
-            lp_generate: bool = False, noise_floor: Optional[float] = None,
-            reference: Optional[str] = None, tps_points: int = 64,
-            threads: Optional[int] = None) -> Result:
+            noise_resolution: float = 0.0, stall_tolerance: float = 1e-3,
+            lp_solver: str = "native", lp_generate: bool = False,
+            noise_floor: Optional[float] = None, reference: Optional[str] = None,
+            tps_points: int = 64, threads: Optional[int] = None) -> Result:
     """Improve maps from any method by Algorithm 1 (``contourmaps improve``).
 
     The optimizer sees only points and maps: each shape's points are taken as equally spaced
@@ -710,8 +713,8 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
         names: the shapes' names (default ``shape_0``, … zero-padded); kept in this order.
         labels, landmarks: ground truth per shape in the points' coordinates, as for
             :class:`Collection`, to evaluate the maps before and after.
-        method, max_iter, threshold, noise_tolerance, stall_tolerance, lp_solver,
-            lp_generate, noise_floor, reference, tps_points, threads: as for
+        method, max_iter, threshold, noise_tolerance, noise_resolution, stall_tolerance,
+            lp_solver, lp_generate, noise_floor, reference, tps_points, threads: as for
             :meth:`Collection.run`.
 
     Returns:
@@ -728,7 +731,7 @@ def improve(points: Any, maps: Any, *, costs: Any = None, names: Optional[Sequen
     if costs is not None:
         costs = _native_layout(_numeric(costs, "costs"), np.float64)
     options = _improve_args(method, max_iter, threshold, noise_tolerance, stall_tolerance,
-                            lp_solver, lp_generate, noise_floor)
+                            lp_solver, lp_generate, noise_floor, noise_resolution)
     native = _native.improve(points, maps, costs, names, _labels(labels, names),
                              _landmarks(landmarks, names), options,
                              _morphometrics(reference, tps_points), _threads(threads))
@@ -839,19 +842,25 @@ def assemble_maps(n: int, pairs: Any, aligned: PairMaps) -> Tuple[np.ndarray, np
     return maps, costs
 
 
-def choose_front_end(points: Any, candidates: Mapping[str, Any]) -> Tuple[str, Dict[str, float]]:
+def choose_front_end(points: Any, candidates: Mapping[str, Any], pairs: Any, *,
+                     smoothing: float = 0.01,
+                     step_penalty: float = 2.0) -> Tuple[str, Dict[str, float]]:
     """Choose among the front ends' maps as ``features="auto"`` does.
 
     Each candidate's maps are scored by their mean warp residual (how far a smooth warp of
     the plane is from explaining them: a wrong map folds the plane); curvature is kept
-    unless another scores below 0.85 times its score.
+    unless another scores below 0.85 times its score, and kept whatever the scores when
+    half the shapes or more are self-ambiguous (judged on their curvature over ``pairs``).
 
     Args:
         points: float64 (n, N, 2), the shapes the maps are between.
         candidates: the maps (n, n, N) of each of :data:`FRONT_ENDS`, by name.
+        pairs: integer (m, 2): the pairs aligned (:meth:`Collection.neighbor_pairs`).
+        smoothing, step_penalty: as for :meth:`Collection.run`.
 
     Returns:
-        ``(chosen, residuals)``: the chosen front end's name, and each candidate's score.
+        ``(chosen, residuals)``: the chosen front end's name, and each candidate's score
+        (with ``"self_ambiguous"``, the share of self-ambiguous shapes).
     """
     points = _points3(points)
     missing = [f for f in FRONT_ENDS if f not in candidates]
@@ -859,5 +868,7 @@ def choose_front_end(points: Any, candidates: Mapping[str, Any]) -> Tuple[str, D
         raise Error(f"candidates: expected the maps of {', '.join(FRONT_ENDS)}, "
                     f"got {', '.join(map(str, candidates))}")
     ordered = [(f, _integers(candidates[f], f"maps of {f}", 3)) for f in FRONT_ENDS]
-    chosen, scores = _native.choose_front_end(points, ordered)
-    return chosen, dict(scores)
+    chosen, scores, self_ambiguous = _native.choose_front_end(
+        points, ordered, _integers(pairs, "pairs", 2), _number(smoothing, "smoothing"),
+        _number(step_penalty, "step_penalty"))
+    return chosen, {**dict(scores), "self_ambiguous": self_ambiguous}

@@ -30,6 +30,7 @@ class _ImproveArgs(TypedDict):
     max_iter: int
     threshold: float
     noise_tolerance: float
+    noise_resolution: float
     stall_tolerance: float
     lp_solver: str
     lp_generate: bool
@@ -57,8 +58,12 @@ def align_pairs(
     points: _F64, pairs: _I64, options: _AlignArgs, threads: Optional[int]
 ) -> Tuple[_I32, _I32, _F64]: ...
 def choose_front_end(
-    points: _F64, candidates: Sequence[Tuple[str, _I64]]
-) -> Tuple[str, List[Tuple[str, float]]]: ...
+    points: _F64,
+    candidates: Sequence[Tuple[str, _I64]],
+    pairs: _I64,
+    smoothing: float,
+    step_penalty: float,
+) -> Tuple[str, List[Tuple[str, float]], float]: ...
 def improve(
     points: _F64,
     maps: _I64,

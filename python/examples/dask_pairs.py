@@ -92,7 +92,8 @@ def distributed_run(client: Any, collection: contourmaps.Collection, *, points: 
     lap("pairwise")
     if features == "auto":
         chosen, _ = contourmaps.choose_front_end(
-            resampled, {front: maps for front, (maps, _) in assembled.items()})
+            resampled, {front: maps for front, (maps, _) in assembled.items()}, pairs,
+            **{k: v for k, v in matching.items() if k in ("smoothing", "step_penalty")})
     else:
         chosen = features
     maps, costs = assembled[chosen]

@@ -9,7 +9,9 @@
 //! `Progress::cancelled`, which it polls between pairs and rounds.
 
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
-use contourmaps::front_end::{choose, mean_warp_residual, Candidate, FrontEnd};
+use contourmaps::front_end::{
+    choose_front_end as choose_of, mean_warp_residual, self_ambiguous_share, Candidate, FrontEnd,
+};
 use contourmaps::io::outline_from_points;
 use contourmaps::output::{
     iterations_table, pairs_table, summary_json, write_run_folder, OutputOptions, SkippedShape,
@@ -45,7 +47,7 @@ const SIGNAL_POLL: Duration = Duration::from_millis(20);
 
 /// The keywords that set library options (`Struct::field`), for errors in a Python user's
 /// words: the Python face's counterpart of the CLI's flag table.
-const KEYWORDS: [(&str, &str); 18] = [
+const KEYWORDS: [(&str, &str); 19] = [
     ("AlignOptions::points", "points"),
     ("AlignOptions::smoothing", "smoothing"),
     ("AlignOptions::step_penalty", "step_penalty"),
@@ -57,6 +59,7 @@ const KEYWORDS: [(&str, &str); 18] = [
     ("ImproveOptions::max_iterations", "max_iter"),
     ("ImproveOptions::consistency_threshold", "threshold"),
     ("ImproveOptions::noise_tolerance", "noise_tolerance"),
+    ("ImproveOptions::noise_resolution", "noise_resolution"),
     ("ImproveOptions::stall_tolerance", "stall_tolerance"),
     ("ImproveOptions::noise_floor", "noise_floor"),
     ("ImproveOptions::method", "method"),
@@ -512,6 +515,7 @@ struct ImproveArgs {
     max_iter: usize,
     threshold: f64,
     noise_tolerance: f64,
+    noise_resolution: f64,
     stall_tolerance: f64,
     lp_solver: String,
     lp_generate: bool,
@@ -525,6 +529,7 @@ impl ImproveArgs {
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
             .with_noise_tolerance(self.noise_tolerance)
+            .with_noise_resolution(self.noise_resolution)
             .with_stall_tolerance(self.stall_tolerance)
             .with_noise_floor(self.noise_floor)
             .with_lp(
@@ -563,6 +568,7 @@ fn _defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("max_iter", improve.max_iterations)?;
     d.set_item("threshold", improve.consistency_threshold)?;
     d.set_item("noise_tolerance", improve.noise_tolerance)?;
+    d.set_item("noise_resolution", improve.noise_resolution)?;
     d.set_item("stall_tolerance", improve.stall_tolerance)?;
     d.set_item("lp_solver", improve.lp.solver.name())?;
     d.set_item("lp_generate", improve.lp.generation)?;
@@ -1105,7 +1111,11 @@ fn choose_front_end(
     py: Python<'_>,
     points: PyReadonlyArray3<'_, f64>,
     candidates: Vec<(String, PyReadonlyArray3<'_, i64>)>,
-) -> PyResult<(&'static str, Vec<(&'static str, f64)>)> {
+    pairs: PyReadonlyArray2<'_, i64>,
+    smoothing: f64,
+    step_penalty: f64,
+) -> PyResult<Choice> {
+    let pairs = pairs_of(&pairs)?;
     let points = shape_points(&points)?;
     let (n, len) = (points.len(), points[0].len());
     let names: Vec<&str> = candidates.iter().map(|(name, _)| name.as_str()).collect();
@@ -1121,21 +1131,30 @@ fn choose_front_end(
         .iter()
         .map(|(_, maps)| maps_of(maps, n, len))
         .collect::<PyResult<_>>()?;
-    let scores: Vec<Candidate> = py.detach(|| {
+    let names: Vec<String> = (0..n).map(|i| i.to_string()).collect();
+    let mut shapes = prepared_shapes(&names, points.clone());
+    let (scores, self_ambiguous): (Vec<Candidate>, f64) = py.detach(|| {
         let borrowed: Vec<&[Point2<f64>]> = points.iter().map(Vec::as_slice).collect();
-        Features::CANDIDATES
+        let scores = Features::CANDIDATES
             .iter()
             .zip(&maps)
             .map(|(&features, maps)| Candidate {
                 features,
                 residual: mean_warp_residual(&borrowed, maps),
             })
-            .collect()
+            .collect();
+        with_signal(&mut shapes, &pairs, Features::Curvature, smoothing);
+        let curvature: Vec<&contourmaps::features::Signal> =
+            shapes.iter().map(|s| &s.signal).collect();
+        (
+            scores,
+            self_ambiguous_share(&curvature, &pairs, step_penalty),
+        )
     });
-    let chosen = choose(&scores);
     let front_end = FrontEnd {
-        features: chosen,
+        features: choose_of(&scores, self_ambiguous),
         candidates: scores,
+        self_ambiguous,
     };
     Ok((
         front_end.features.name(),
@@ -1144,7 +1163,31 @@ fn choose_front_end(
             .iter()
             .map(|c| (c.features.name(), c.residual))
             .collect(),
+        front_end.self_ambiguous,
     ))
+}
+
+/// (chosen front end, each candidate's score, the self-ambiguous share).
+type Choice = (&'static str, Vec<(&'static str, f64)>, f64);
+
+/// Pairs `(i, j)` from an (m, 2) array; values that are no index become `usize::MAX`, for
+/// the library to refuse naming them.
+fn pairs_of(pairs: &PyReadonlyArray2<'_, i64>) -> PyResult<Vec<(usize, usize)>> {
+    let shape = pairs.shape();
+    if shape[1] != 2 {
+        return Err(invalid(format!(
+            "expected an (m, 2) array of pairs, got shape {}",
+            shape_text(shape)
+        )));
+    }
+    let flat = pairs
+        .as_slice()
+        .map_err(|_| invalid("expected a C-contiguous, aligned array"))?;
+    let index = |v: i64| usize::try_from(v).unwrap_or(usize::MAX);
+    Ok(flat
+        .chunks_exact(2)
+        .map(|p| (index(p[0]), index(p[1])))
+        .collect())
 }
 
 /// Shapes given by points, with their truth from labels and landmarks in the points'

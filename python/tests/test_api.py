@@ -39,6 +39,7 @@ def test_run_takes_every_option_of_the_cli_run_command():
              "features", "step_penalty", "neighbors", "out", "method", "max_iter", "threshold",
              "noise_tolerance", "stall_tolerance", "lp_solver", "lp_generate", "noise_floor",
              "render", "transfer", "pairs", "export_lp", "threads", "anchors", "reference",
+             "noise_resolution",
              "tps_points"}
     assert flags <= run | load | write | {"path"}
 

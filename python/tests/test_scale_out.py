@@ -28,8 +28,9 @@ def in_pieces(collection, points, neighbors, features, batch):
     chosen = features
     if features == "auto":
         chosen, scores = contourmaps.choose_front_end(
-            resampled, {f: maps for f, (maps, _) in assembled.items()})
-        assert list(scores) == list(contourmaps.FRONT_ENDS)
+            resampled, {f: maps for f, (maps, _) in assembled.items()}, pairs)
+        assert list(scores) == [*contourmaps.FRONT_ENDS, "self_ambiguous"]
+        assert 0 <= scores["self_ambiguous"] <= 1
     maps, costs = assembled[chosen]
     result = contourmaps.improve(resampled, maps, costs=costs, names=collection.names,
                                  labels=collection.labels, landmarks=collection.landmarks)

@@ -4,7 +4,7 @@ use super::PreparedShape;
 use crate::dtw::{align_pairs, align_pairs_anchored, all_pairs, AnchorOrder, PairwiseMaps};
 use crate::elastic::refine_pairs;
 use crate::features::{Features, Signal, TurningSample};
-use crate::front_end::{choose, Candidate, FrontEnd};
+use crate::front_end::{choose_front_end, self_ambiguous_share, Candidate, FrontEnd};
 use crate::planar_fit::mean_warp_residual;
 use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Refine, Result};
 use nalgebra::Point2;
@@ -112,6 +112,7 @@ pub fn match_pairs(
             front_end: FrontEnd {
                 features: options.features,
                 candidates: Vec::new(),
+                self_ambiguous: 0.0,
             },
             elastic_costs: None,
             refined: None,
@@ -136,7 +137,11 @@ pub fn match_pairs(
             scored.push((Candidate { features, residual }, maps, signals));
         }
         let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
-        let chosen = choose(&scores);
+        // Where most shapes are their own near twins, the residual cannot see which twin a map
+        // took: curvature's own signals judge the symmetry, and curvature is kept.
+        let curvature: Vec<&Signal> = scored[0].2.iter().collect();
+        let self_ambiguous = self_ambiguous_share(&curvature, pairs, options.step_penalty);
+        let chosen = choose_front_end(&scores, self_ambiguous);
         let at = scores.iter().position(|c| c.features == chosen);
         let (_, maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
         for (shape, signal) in shapes.iter_mut().zip(signals) {
@@ -148,6 +153,7 @@ pub fn match_pairs(
             front_end: FrontEnd {
                 features: chosen,
                 candidates: scores,
+                self_ambiguous,
             },
             elastic_costs: None,
             refined: None,

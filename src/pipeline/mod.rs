@@ -14,6 +14,7 @@ use crate::morphometrics::{
     propagate_labels, propagate_landmarks, Corresponded, Morphometrics, MorphometricsOptions,
     Procrustes, TransferredLabels, TransferredLandmark,
 };
+use crate::trust::{assess_trust, Trust, TrustOptions};
 use crate::{AlignOptions, ContourMap, Error, MapCollection, Metric, PairTable, Progress, Result};
 use nalgebra::Point2;
 use std::borrow::Cow;
@@ -51,6 +52,10 @@ pub struct RunOptions {
     ///
     /// Default value: [`MorphometricsOptions::default`].
     pub morphometrics: MorphometricsOptions,
+    /// How the shapes to check are found ([`crate::assess_trust`]).
+    ///
+    /// Default value: [`TrustOptions::default`].
+    pub trust: TrustOptions,
 }
 
 /// The default [`RunOptions::complete_limit`]: 2²⁷ point images (512 MiB), e.g. 700 shapes
@@ -65,6 +70,7 @@ impl Default for RunOptions {
             improve: ImproveOptions::default(),
             complete_limit: DEFAULT_COMPLETE_LIMIT,
             morphometrics: MorphometricsOptions::default(),
+            trust: TrustOptions::default(),
         }
     }
 }
@@ -85,6 +91,12 @@ impl RunOptions {
     /// Sets [`RunOptions::improve`].
     pub fn with_improve(mut self, value: ImproveOptions) -> Self {
         self.improve = value;
+        self
+    }
+
+    /// Sets [`RunOptions::trust`].
+    pub fn with_trust(mut self, value: TrustOptions) -> Self {
+        self.trust = value;
         self
     }
 
@@ -115,6 +127,7 @@ impl RunOptions {
         }
         self.align.validate()?;
         self.morphometrics.validate()?;
+        self.trust.validate()?;
         self.improve.validate()
     }
 
@@ -192,6 +205,8 @@ pub struct RunResult {
     pub front_end: Option<FrontEnd>,
     /// [`RunResult::morphometrics`], once computed.
     morphometrics: OnceLock<Morphometrics>,
+    /// Which shapes to check, and why ([`crate::assess_trust`] on the DTW and final maps).
+    pub trust: Trust,
 }
 
 impl RunResult {
@@ -424,6 +439,14 @@ pub fn run_on_maps(
     };
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
     let order = crate::structure::collection_order(&points, &initial);
+    let trust = assess_trust(
+        &shapes,
+        &initial,
+        completed.as_ref().unwrap_or(&improvement.maps),
+        &metrics,
+        options.align.step_penalty,
+        &options.trust,
+    );
     let timings = Timings {
         evaluate: evaluate_seconds,
         optimize: start.elapsed().as_secs_f64() - evaluate_seconds,
@@ -445,6 +468,7 @@ pub fn run_on_maps(
         options: options.clone(),
         front_end: None,
         morphometrics: OnceLock::new(),
+        trust,
     })
 }
 
