@@ -4,6 +4,8 @@
 use crate::{ContourMap, Error, MapCollection, Result};
 use nalgebra::Point2;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write;
 use std::path::Path;
 
 /// Reads a `points/` folder: one `NAME.csv` with header `x,y` per shape, sorted by name.
@@ -68,63 +70,163 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
 }
 
 /// `source,target,point,image` rows for every map, ordered by source, target and point.
+#[cfg(test)]
 pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
-    let mut text = String::from("source,target,point,image\n");
-    for (i, j) in maps.pairs() {
-        let map = maps.get(i, j).expect("listed pair has a map");
-        for (p, q) in map.image().iter().enumerate() {
-            text.push_str(&format!("{},{},{p},{q}\n", names[i], names[j]));
-        }
-    }
-    text.into_bytes()
+    let mut bytes = Vec::new();
+    write_maps_csv(maps, names, &mut bytes).expect("writing to memory does not fail");
+    bytes
 }
 
-/// NumPy `.npy` (format 1.0) of an `n × n × N` int32 array, `[source, target, point] = image`,
-/// the identity on the diagonal; `None` when shapes differ in point count or a map is missing.
-pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
-    let n = maps.shape_count();
-    let len = *maps.sizes().first()?;
-    if maps.sizes().iter().any(|&s| s != len) || !maps.is_complete() {
-        return None;
+/// [`maps_csv`], streamed to `out` (a maps file of a large collection is gigabytes).
+///
+/// # Errors
+/// Those of `out`.
+pub fn write_maps_csv(
+    maps: &MapCollection,
+    names: &[String],
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    out.write_all(b"source,target,point,image\n")?;
+    let mut line = String::new();
+    for ((i, j), map) in maps.table().iter() {
+        line.clear();
+        for (p, q) in map.image().iter().enumerate() {
+            let _ = writeln!(line, "{},{},{p},{q}", names[i], names[j]);
+        }
+        out.write_all(line.as_bytes())?;
     }
-    let mut header =
-        format!("{{'descr': '<i4', 'fortran_order': False, 'shape': ({n}, {n}, {len}), }}");
+    Ok(())
+}
+
+/// The `.npy` (format 1.0) header of a little-endian int32 array of `shape`, padded so the
+/// data starts at a multiple of 64 bytes.
+fn npy_header(shape: &[usize]) -> Vec<u8> {
+    let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
+    let dims = if dims.len() == 1 {
+        format!("{},", dims[0])
+    } else {
+        dims.join(", ")
+    };
+    let mut header = format!("{{'descr': '<i4', 'fortran_order': False, 'shape': ({dims}), }}");
     // Magic (6) + version (2) + header length (2) + header + '\n' is a multiple of 64.
     while (10 + header.len() + 1) % 64 != 0 {
         header.push(' ');
     }
     header.push('\n');
-    let mut bytes = Vec::with_capacity(10 + header.len() + 4 * n * n * len);
+    let mut bytes = Vec::with_capacity(10 + header.len());
     bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
     bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
     bytes.extend_from_slice(header.as_bytes());
-    for i in 0..n {
-        for j in 0..n {
-            for p in 0..len as u32 {
-                let q = if i == j { p } else { maps.get(i, j)?.apply(p) };
-                bytes.extend_from_slice(&(q as i32).to_le_bytes());
-            }
-        }
-    }
-    Some(bytes)
+    bytes
 }
 
-/// Reads maps for the shapes `names` (with `sizes[i]` points each) from a `.npy` array
-/// (`n × n × N`, little-endian int32 or int64, C order) or a `source,target,point,image` CSV.
+/// NumPy `.npy` (format 1.0) of an `n × n × N` int32 array, `[source, target, point] = image`,
+/// the identity on the diagonal; `None` when shapes differ in point count or a map is missing.
+#[cfg(test)]
+pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
+    let mut bytes = Vec::new();
+    write_maps_npy(maps, &mut bytes)
+        .expect("writing to memory does not fail")
+        .then_some(bytes)
+}
+
+/// [`maps_npy`], streamed to `out`; false (and nothing written) when there is no such array.
 ///
 /// # Errors
-/// [`Error::Input`] naming the file (and line) for a malformed file, an unknown shape name, an
-/// image outside its target, or a pair left incomplete.
-pub fn read_maps(path: &Path, names: &[String], sizes: &[usize]) -> Result<MapCollection> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    if bytes.starts_with(b"\x93NUMPY") {
-        parse_npy(&bytes, path, sizes)
-    } else {
-        parse_maps_csv(&bytes, path, names, sizes)
+/// Those of `out`.
+pub fn write_maps_npy(maps: &MapCollection, out: &mut dyn Write) -> std::io::Result<bool> {
+    let n = maps.shape_count();
+    let Some(&len) = maps.sizes().first() else {
+        return Ok(false);
+    };
+    if maps.sizes().iter().any(|&s| s != len) || !maps.is_complete() {
+        return Ok(false);
     }
+    out.write_all(&npy_header(&[n, n, len]))?;
+    let identity: Vec<u32> = (0..len as u32).collect();
+    let mut block = Vec::with_capacity(4 * len);
+    for i in 0..n {
+        for j in 0..n {
+            let image = if i == j {
+                &identity[..]
+            } else {
+                maps.get(i, j).expect("a complete collection").image()
+            };
+            block.clear();
+            image
+                .iter()
+                .for_each(|&q| block.extend_from_slice(&(q as i32).to_le_bytes()));
+            out.write_all(&block)?;
+        }
+    }
+    Ok(true)
 }
 
-fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection> {
+/// Streams the maps of `maps` to `out` as a NumPy `.npy` (format 1.0) int32 array of shape
+/// `(maps, N)`: row r is the image of the r-th map in row-major order of its pair (the order
+/// of `graph_costs.csv`). False (and nothing written) when the shapes differ in point count.
+///
+/// # Errors
+/// Those of `out`.
+pub fn write_graph_npy(maps: &MapCollection, out: &mut dyn Write) -> std::io::Result<bool> {
+    let Some(&len) = maps.sizes().first() else {
+        return Ok(false);
+    };
+    if maps.sizes().iter().any(|&s| s != len) {
+        return Ok(false);
+    }
+    out.write_all(&npy_header(&[maps.len(), len]))?;
+    let mut block = Vec::with_capacity(4 * len);
+    for (_, map) in maps.table().iter() {
+        block.clear();
+        map.image()
+            .iter()
+            .for_each(|&q| block.extend_from_slice(&(q as i32).to_le_bytes()));
+        out.write_all(&block)?;
+    }
+    Ok(true)
+}
+
+/// Reads a [`write_graph_npy`] array: the maps of `pairs` (in that order, one row each) between
+/// shapes of `sizes[i]` points.
+///
+/// # Errors
+/// [`Error::Input`] naming the file for a malformed array, one whose shape does not fit
+/// `pairs` and `sizes`, or an image outside its target.
+pub fn read_graph_npy(
+    path: &Path,
+    pairs: &[(usize, usize)],
+    sizes: &[usize],
+) -> Result<MapCollection> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let (shape, value) = npy_array(&bytes, path)?;
+    let len = sizes.first().copied().unwrap_or(0);
+    let bad = |problem: String| Error::input(path, format!("not a usable map array: {problem}"));
+    if shape != [pairs.len(), len] || sizes.iter().any(|&s| s != len) {
+        return Err(bad(format!(
+            "shape {shape:?}, expected [{}, {len}] for these pairs",
+            pairs.len()
+        )));
+    }
+    let mut maps = MapCollection::new(sizes.to_vec());
+    for (r, &(i, j)) in pairs.iter().enumerate() {
+        let image: Vec<u32> = (0..len)
+            .map(|p| {
+                let q = value(r * len + p);
+                u32::try_from(q)
+                    .ok()
+                    .filter(|&q| (q as usize) < len)
+                    .ok_or_else(|| bad(format!("[{r}, {p}] = {q} is not a point")))
+            })
+            .collect::<Result<_>>()?;
+        maps.insert(i, j, ContourMap::new(image))?;
+    }
+    Ok(maps)
+}
+
+/// The shape of a little-endian int32 or int64 `.npy` array in C order, and a reader of its
+/// k-th value.
+fn npy_array<'a>(bytes: &'a [u8], path: &Path) -> Result<(Vec<usize>, impl Fn(usize) -> i64 + 'a)> {
     let bad = |problem: &str| Error::input(path, format!("not a usable .npy map array: {problem}"));
     let (header_len, start) = match bytes.get(6) {
         Some(1) if bytes.len() >= 10 => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10),
@@ -158,18 +260,11 @@ fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection
                 .collect()
         })
         .ok_or_else(|| bad("no shape"))?;
-    let n = sizes.len();
-    let len = sizes.first().copied().unwrap_or(0);
-    if shape != [n, n, len] || sizes.iter().any(|&s| s != len) {
-        return Err(bad(&format!(
-            "shape {shape:?}, expected [{n}, {n}, {len}] for these points"
-        )));
-    }
     let data = &bytes[start + header_len..];
-    if data.len() != n * n * len * width {
+    if data.len() != shape.iter().product::<usize>() * width {
         return Err(bad("data length does not match the shape"));
     }
-    let value = |k: usize| -> i64 {
+    let value = move |k: usize| -> i64 {
         let b = &data[k * width..(k + 1) * width];
         if width == 4 {
             i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64
@@ -177,6 +272,34 @@ fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection
             i64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])
         }
     };
+    Ok((shape, value))
+}
+
+/// Reads maps for the shapes `names` (with `sizes[i]` points each) from a `.npy` array
+/// (`n × n × N`, little-endian int32 or int64, C order) or a `source,target,point,image` CSV.
+///
+/// # Errors
+/// [`Error::Input`] naming the file (and line) for a malformed file, an unknown shape name, an
+/// image outside its target, or a pair left incomplete.
+pub fn read_maps(path: &Path, names: &[String], sizes: &[usize]) -> Result<MapCollection> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    if bytes.starts_with(b"\x93NUMPY") {
+        parse_npy(&bytes, path, sizes)
+    } else {
+        parse_maps_csv(&bytes, path, names, sizes)
+    }
+}
+
+fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection> {
+    let bad = |problem: &str| Error::input(path, format!("not a usable .npy map array: {problem}"));
+    let (shape, value) = npy_array(bytes, path)?;
+    let n = sizes.len();
+    let len = sizes.first().copied().unwrap_or(0);
+    if shape != [n, n, len] || sizes.iter().any(|&s| s != len) {
+        return Err(bad(&format!(
+            "shape {shape:?}, expected [{n}, {n}, {len}] for these points"
+        )));
+    }
     let mut maps = MapCollection::new(sizes.to_vec());
     for i in 0..n {
         for j in (0..n).filter(|&j| j != i) {

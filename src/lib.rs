@@ -70,6 +70,7 @@ pub mod dtw;
 mod error;
 mod eval;
 pub mod features;
+mod final_maps;
 pub mod front_end;
 mod interop;
 pub mod io;
@@ -93,16 +94,17 @@ pub use curvature::{curvature, curvature_per_length};
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
-pub use interop::{read_maps, read_points_folder};
+pub use final_maps::FinalMaps;
+pub use interop::{read_maps, read_points_folder, write_maps_csv};
 pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
 pub use map::ContourMap;
 pub use metric::Metric;
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;
 pub use pipeline::{
-    compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps, shapes_from_points,
-    Comparison, Matching, Prepared, PreparedShape, RunOptions, RunResult, Timings,
-    DEFAULT_COMPLETE_LIMIT,
+    accuracy_sample, compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps,
+    shapes_from_points, AccuracyPairs, Comparison, Matching, Prepared, PreparedShape, RunOptions,
+    RunResult, Timings, ACCURACY_SAMPLE, DEFAULT_COMPLETE_LIMIT,
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};

@@ -8,8 +8,8 @@ use contourmaps::output::{write_compare, write_eval, write_lps, write_matching, 
 use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
 use contourmaps::{
     evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
-    write_run, AlignOptions, Collection, Features, ImproveOptions, LoadOptions, MapCollection,
-    Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    write_maps_csv, write_run, AlignOptions, Collection, Features, FinalMaps, ImproveOptions,
+    LoadOptions, MapCollection, Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -37,6 +37,25 @@ enum Command {
     Eval(EvalArgs),
     /// Every --method on one collection: compare.csv and one plot.
     Compare(CompareArgs),
+    /// Final maps from a run's output folder, as `source,target,point,image` CSV: the graph's
+    /// own, or for a --neighbors run any other pair composed along its path
+    /// (graph_costs.csv), the same map the run would have written with --all-pairs.
+    Compose(ComposeArgs),
+}
+
+#[derive(Args)]
+struct ComposeArgs {
+    /// A run's output folder (of `run` or `improve`).
+    dir: PathBuf,
+    /// The map from shape A to shape B (repeatable), e.g. `--pair a,b`.
+    #[arg(long, value_name = "A,B", value_parser = parse_pair)]
+    pair: Vec<(String, String)>,
+    /// Every map from shape A to the other shapes.
+    #[arg(long, value_name = "A")]
+    from: Option<String>,
+    /// Write the CSV to this file instead of standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -150,6 +169,13 @@ struct OutputArgs {
     /// any LP solver and check against iterations.csv's lp_objective.
     #[arg(long)]
     export_lp: bool,
+    /// With --neighbors, write every pair's final map (maps/final.*, pairs.csv) and evaluate
+    /// them all, however many: n(n - 1) maps in memory. Without it, that happens up to 2^27
+    /// point images (about 700 shapes of 256 points); past that, the graph's maps are written
+    /// with graph_costs.csv, `contourmaps compose` gives any other pair, and the accuracy is
+    /// estimated from a fixed random sample of pairs.
+    #[arg(long)]
+    all_pairs: bool,
 }
 
 #[derive(Args)]
@@ -312,6 +338,17 @@ impl OptimizeArgs {
             );
         options.validate().map_err(cli_error)?;
         Ok(options)
+    }
+}
+
+impl OutputArgs {
+    /// `options` with every pair's final map kept under --all-pairs.
+    fn limits(&self, options: RunOptions) -> RunOptions {
+        if self.all_pairs {
+            options.with_complete_limit(usize::MAX)
+        } else {
+            options
+        }
     }
 }
 
@@ -530,7 +567,7 @@ fn front_end_text(front_end: &FrontEnd) -> String {
 
 fn run(args: &RunArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = args.input.run_options(improve)?;
+    let options = args.output.limits(args.input.run_options(improve)?);
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }
@@ -578,7 +615,9 @@ fn read_points_and_maps(
 
 fn improve(args: &ImproveArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = RunOptions::default().with_improve(improve);
+    let options = args
+        .output
+        .limits(RunOptions::default().with_improve(improve));
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }
@@ -641,6 +680,49 @@ fn compare(args: &CompareArgs) -> Result<()> {
     Ok(())
 }
 
+fn compose(args: &ComposeArgs) -> Result<()> {
+    anyhow::ensure!(
+        !args.pair.is_empty() || args.from.is_some(),
+        "compose: name the maps with --pair A,B or --from A"
+    );
+    let run = FinalMaps::open(&args.dir).map_err(cli_error)?;
+    let sizes: Vec<usize> = (0..run.names().len())
+        .map(|i| run.stored().size(i))
+        .collect();
+    let mut maps = MapCollection::new(sizes);
+    let shape = |name: &str| {
+        run.shape(name).map_err(|_| {
+            anyhow::anyhow!("compose: no shape named {name:?} in {}", args.dir.display())
+        })
+    };
+    for (a, b) in &args.pair {
+        let (i, j) = (shape(a)?, shape(b)?);
+        anyhow::ensure!(i != j, "compose --pair {a},{b}: a shape and itself");
+        maps.insert(i, j, run.map(i, j).map_err(cli_error)?)?;
+    }
+    if let Some(a) = &args.from {
+        let i = shape(a)?;
+        for (j, map) in run.maps_from(i).map_err(cli_error)? {
+            maps.insert(i, j, map)?;
+        }
+    }
+    let names = run.names().to_vec();
+    let write = |out: &mut dyn std::io::Write| {
+        write_maps_csv(&maps, &names, out).and_then(|()| out.flush())
+    };
+    match &args.out {
+        Some(path) => {
+            let file = std::fs::File::create(path)
+                .with_context(|| format!("creating {}", path.display()))?;
+            write(&mut std::io::BufWriter::new(file))
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+        None => write(&mut std::io::BufWriter::new(std::io::stdout().lock()))
+            .context("writing to standard output")?,
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match &cli.command {
@@ -649,6 +731,7 @@ fn main() -> ExitCode {
         Command::Improve(args) => improve(args),
         Command::Eval(args) => eval(args),
         Command::Compare(args) => compare(args),
+        Command::Compose(args) => compose(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -33,6 +33,7 @@ use crate::{MapCollection, PairTable, Shape};
 use nalgebra::{DMatrix, Point2, SymmetricEigen};
 use petgraph::dot::{Config, Dot};
 use petgraph::graph::UnGraph;
+use rayon::prelude::*;
 
 /// The shapes' points centred on their mean and scaled to unit norm, as complex numbers
 /// (re, im); `None` for a shape whose points all coincide.
@@ -326,10 +327,243 @@ pub fn seriate(distances: &DMatrix<f64>) -> Vec<usize> {
     order
 }
 
+/// Most shapes whose order is found from the dense n × n matrices ([`map_distances`],
+/// [`seriate`]): their full eigendecomposition takes O(n³) time and n² memory (1,300 shapes:
+/// seconds and 40 MB; 10,400: hours and 2.6 GB). Past it, [`sparse_order`] finds the same
+/// Fiedler vector on the map graph's own pairs by Lanczos iteration.
+pub const DENSE_ORDER_MAX_SHAPES: usize = 1500;
+
 /// The order of `order.csv`: [`seriate`] of [`map_distances`] on the original maps `initial`
-/// between shapes with points `points` (one list per shape, in shape order).
+/// between shapes with points `points` (one list per shape, in shape order), or past
+/// [`DENSE_ORDER_MAX_SHAPES`] shapes [`sparse_order`].
 pub fn collection_order(points: &[&[Point2<f64>]], initial: &MapCollection) -> Vec<usize> {
+    if points.len() > DENSE_ORDER_MAX_SHAPES {
+        return sparse_order(points, initial);
+    }
     seriate(&map_distances(points, initial))
+}
+
+/// The seriation of [`seriate`] on the pairs of `maps` alone: the same distances as
+/// [`map_distances`] (pairs without maps are infinitely far, so their similarity is 0), the
+/// same σ and similarities, and the Fiedler vector of the sparse Laplacian by Lanczos
+/// iteration ([`fiedler_vector`]) instead of a dense eigendecomposition; no local search (it
+/// runs only up to [`REFINE_MAX_SHAPES`] shapes). The order agrees with [`seriate`]'s up to
+/// the eigensolver's round-off and convergence: equal where the second eigenvalue is well
+/// separated.
+///
+/// # Panics
+/// As [`map_distances`].
+///
+/// # Complexity
+/// O(E · N) for the distances of E maps, then O(restarts · (m · E + m² · n)) for Lanczos with
+/// m = [`LANCZOS_STEPS`] vectors: memory O(E + m · n), never n².
+pub fn sparse_order(points: &[&[Point2<f64>]], maps: &MapCollection) -> Vec<usize> {
+    let n = points.len();
+    assert_eq!(n, maps.shape_count(), "one point list per shape");
+    let identity: Vec<usize> = (0..n).collect();
+    if n < 3 {
+        return identity;
+    }
+    let pairs: Vec<(usize, usize)> = maps.pairs().filter(|&(i, j)| i < j).collect();
+    let scored: Vec<(usize, usize, f64, f64)> = pair_scores(points, maps, &pairs);
+    let scale = |pick: fn(&(usize, usize, f64, f64)) -> f64| {
+        let mut values: Vec<f64> = scored.iter().map(pick).collect();
+        match median(&mut values) {
+            Some(v) if v > 0.0 => 1.0 / v,
+            _ => 0.0,
+        }
+    };
+    let (a, b) = (scale(|t| t.2), scale(|t| t.3));
+    let distances: Vec<(usize, usize, f64)> = scored
+        .iter()
+        .map(|&(i, j, c, s)| (i, j, a * c + b * s))
+        .filter(|t| t.2.is_finite())
+        .collect();
+    let mut off: Vec<f64> = distances.iter().map(|t| t.2).collect();
+    off.sort_by(f64::total_cmp);
+    let Some(&largest) = off.last() else {
+        return identity;
+    };
+    if largest <= 0.0 {
+        return identity;
+    }
+    let mut sigma = off[(off.len() - 1) / 4];
+    if sigma <= 0.0 {
+        sigma = largest;
+    }
+    let mut adjacency: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+    for &(i, j, d) in &distances {
+        let w = (-(d / sigma).powi(2)).exp();
+        adjacency[i].push((j as u32, w));
+        adjacency[j].push((i as u32, w));
+    }
+    let fiedler = fiedler_vector(&adjacency);
+    let mut order = identity;
+    order.sort_by(|&a, &b| fiedler[a].total_cmp(&fiedler[b]).then(a.cmp(&b)));
+    if order[0] > order[n - 1] {
+        order.reverse();
+    }
+    order
+}
+
+/// Lanczos vectors per restart of [`fiedler_vector`].
+pub const LANCZOS_STEPS: usize = 80;
+/// Most restarts of [`fiedler_vector`].
+const LANCZOS_RESTARTS: usize = 40;
+
+/// The eigenvector of the second smallest eigenvalue of the Laplacian D − W of the symmetric
+/// weighted graph `adjacency` (each edge listed from both ends): the largest eigenvector,
+/// orthogonal to the constant vector, of c·I − (D − W) with c twice the largest degree (so
+/// the shifted matrix is positive semidefinite, Gershgorin), found by Lanczos iteration with
+/// full reorthogonalisation, restarted from the last Ritz vector until its residual is below
+/// 1e-10 · c or after [`LANCZOS_RESTARTS`] restarts. Deterministic: a fixed start vector and a
+/// sequential order of operations.
+fn fiedler_vector(adjacency: &[Vec<(u32, f64)>]) -> Vec<f64> {
+    let n = adjacency.len();
+    let degree: Vec<f64> = adjacency
+        .iter()
+        .map(|row| row.iter().map(|&(_, w)| w).sum())
+        .collect();
+    let shift = 2.0 * degree.iter().copied().fold(0.0, f64::max) + f64::MIN_POSITIVE;
+    let apply = |x: &[f64], out: &mut [f64]| {
+        for (i, row) in adjacency.iter().enumerate() {
+            let neighbours: f64 = row.iter().map(|&(j, w)| w * x[j as usize]).sum();
+            out[i] = (shift - degree[i]) * x[i] + neighbours;
+        }
+    };
+    let constant = 1.0 / (n as f64).sqrt();
+    // Project out the constant vector (the Laplacian's null space), twice for round-off.
+    let deflate = |x: &mut [f64]| {
+        for _ in 0..2 {
+            let along = x.iter().sum::<f64>() * constant;
+            x.iter_mut().for_each(|v| *v -= along * constant);
+        }
+    };
+    let normalise = |x: &mut [f64]| -> f64 {
+        let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            x.iter_mut().for_each(|v| *v /= norm);
+        }
+        norm
+    };
+    // A fixed pseudo-random start (splitmix64), so no eigenvector is missed by symmetry.
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut x: Vec<f64> = (0..n)
+        .map(|_| {
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            (z ^ (z >> 31)) as f64 / u64::MAX as f64 - 0.5
+        })
+        .collect();
+    let steps = LANCZOS_STEPS.min(n - 1);
+    let mut w = vec![0.0; n];
+    for _ in 0..LANCZOS_RESTARTS {
+        deflate(&mut x);
+        if normalise(&mut x) == 0.0 {
+            break;
+        }
+        let mut basis: Vec<Vec<f64>> = vec![x.clone()];
+        let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+        for k in 0..steps {
+            apply(&basis[k], &mut w);
+            deflate(&mut w);
+            // Full reorthogonalisation, twice ("twice is enough").
+            for pass in 0..2 {
+                for (t, v) in basis.iter().enumerate() {
+                    let dot: f64 = w.iter().zip(v).map(|(a, b)| a * b).sum();
+                    if pass == 0 && t == k {
+                        alpha.push(dot);
+                    }
+                    w.iter_mut().zip(v).for_each(|(a, b)| *a -= dot * b);
+                }
+            }
+            let norm = normalise(&mut w);
+            if k + 1 == steps || norm <= 1e-12 * shift {
+                beta.push(norm);
+                break;
+            }
+            beta.push(norm);
+            basis.push(w.clone());
+        }
+        let m = alpha.len();
+        let t = DMatrix::from_fn(m, m, |i, j| {
+            if i == j {
+                alpha[i]
+            } else if i + 1 == j {
+                beta[i]
+            } else if j + 1 == i {
+                beta[j]
+            } else {
+                0.0
+            }
+        });
+        let eigen = SymmetricEigen::new(t);
+        let top = (0..m)
+            .max_by(|&a, &b| {
+                eigen.eigenvalues[a]
+                    .total_cmp(&eigen.eigenvalues[b])
+                    .then(b.cmp(&a))
+            })
+            .expect("at least one Lanczos step");
+        let y = eigen.eigenvectors.column(top);
+        x = vec![0.0; n];
+        for (k, v) in basis.iter().enumerate() {
+            x.iter_mut().zip(v).for_each(|(a, b)| *a += y[k] * b);
+        }
+        let residual = (beta[m - 1] * y[m - 1]).abs();
+        if residual <= 1e-10 * shift {
+            break;
+        }
+    }
+    deflate(&mut x);
+    normalise(&mut x);
+    x
+}
+
+/// The curvature and shape misfits ([`map_distances`]) of each pair `(i, j)` of `pairs` whose
+/// two maps exist and score: `(i, j, curvature, shape)`, each averaged over m_ij and m_ji.
+fn pair_scores(
+    points: &[&[Point2<f64>]],
+    maps: &MapCollection,
+    pairs: &[(usize, usize)],
+) -> Vec<(usize, usize, f64, f64)> {
+    let kappa: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| {
+            curvature(
+                &Shape {
+                    points: p.to_vec(),
+                    perimeter: 0.0,
+                },
+                DEFAULT_SMOOTHING,
+            )
+        })
+        .collect();
+    let centred: Vec<Option<Vec<(f64, f64)>>> = points.iter().map(|p| normalised(p)).collect();
+    let score = |i: usize, j: usize| -> Option<(f64, f64)> {
+        let map = maps.get(i, j)?;
+        let image = map.image();
+        if image.is_empty() {
+            return None;
+        }
+        let misfit = image
+            .iter()
+            .zip(&kappa[i])
+            .map(|(&q, k)| (k - kappa[j][q as usize]).abs())
+            .sum::<f64>()
+            / image.len() as f64;
+        let shape = procrustes(centred[i].as_ref()?, points[j], image)?;
+        Some((misfit, shape))
+    };
+    pairs
+        .par_iter()
+        .filter_map(|&(i, j)| {
+            let (a, b) = (score(i, j)?, score(j, i)?);
+            Some((i, j, 0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1)))
+        })
+        .collect()
 }
 
 /// The `keep` heaviest edges of the symmetric usage graph (weight uses(m_ij) + uses(m_ji)),

@@ -20,12 +20,14 @@ pub fn disagreement(
     (i, j): (usize, usize),
     map: &ContourMap,
 ) -> f64 {
-    let n = maps.shape_count();
     let metric = &metrics[j];
     let points = maps.size(i) as u32;
-    let mut distances: Vec<f64> = (0..n)
-        .filter(|&k| k != i && k != j)
-        .filter_map(|k| Some((maps.get(i, k)?, maps.get(k, j)?)))
+    // The shapes k that i has a map to, increasing: for a sparse graph only its neighbours.
+    let mut distances: Vec<f64> = maps
+        .table()
+        .row(i)
+        .filter(|&(k, _)| k != j)
+        .filter_map(|(k, ik)| Some((ik, maps.get(k, j)?)))
         .map(|(ik, kj)| {
             (0..points)
                 .map(|p| metric.distance(map.apply(p), kj.apply(ik.apply(p))))
@@ -49,8 +51,9 @@ pub fn disagreement(
 /// contradict is likely wrong, so this is a confidence per map that needs no ground truth.
 ///
 /// # Complexity
-/// 2 (n − 2) N map lookups per map, in parallel; the result does not depend on the thread
-/// count.
+/// 2 N map lookups per map and shape that both its shapes have a map with (n − 2 in a
+/// complete collection, at most the degree of a sparse graph), in parallel: O(E · degree · N).
+/// The result does not depend on the thread count.
 pub fn disagreements(maps: &MapCollection, metrics: &[Metric]) -> PairTable<f64> {
     maps.par_map(|pair, map| disagreement(maps, metrics, pair, map))
 }
@@ -59,8 +62,8 @@ pub fn disagreements(maps: &MapCollection, metrics: &[Metric]) -> PairTable<f64>
 /// `current`'s two-step routes than the map it replaces: the reroutes to undo.
 ///
 /// # Complexity
-/// 2 (n − 2) N map lookups per changed pair, in parallel; the result does not depend on the
-/// thread count.
+/// 2 N map lookups per changed pair and common neighbour, twice, in parallel; the result does
+/// not depend on the thread count.
 pub fn rejected_reroutes(
     current: &MapCollection,
     next: &MapCollection,

@@ -71,9 +71,16 @@ pub fn triangle_cost(maps: &MapCollection, metrics: &[Metric], [i, j, k]: [usize
 pub fn triangles(maps: &MapCollection) -> Vec<[usize; 3]> {
     let n = maps.shape_count();
     let has = |a: usize, b: usize| maps.get(a, b).is_some() && maps.get(b, a).is_some();
-    // later[i]: the shapes after i that i has both maps with, increasing.
+    // later[i]: the shapes after i that i has both maps with, increasing (read off i's row,
+    // so O(E log E) in all, not n²).
     let later: Vec<Vec<usize>> = (0..n)
-        .map(|i| (i + 1..n).filter(|&j| has(i, j)).collect())
+        .map(|i| {
+            maps.table()
+                .row(i)
+                .map(|(j, _)| j)
+                .filter(|&j| j > i && has(i, j))
+                .collect()
+        })
         .collect();
     let mut out = Vec::new();
     for (i, after_i) in later.iter().enumerate() {

@@ -257,39 +257,69 @@ pub struct Improvement {
     /// For an input without a map for every pair (a sparse map graph): every pair's path
     /// through M̂ under the last row's edge costs, ties as in rerouting. A pair without a map
     /// in M̂ gets the composition along its path ([`Improvement::final_map`]): the maps of
-    /// the whole collection, stored as n² predecessors and materialised on demand. `None`
-    /// for a complete input.
+    /// the whole collection, kept as the graph's maps and costs (memory in proportion to its
+    /// edges) and materialised on demand. `None` for a complete input.
     pub completion: Option<PathTrees>,
 }
 
+/// `path` (shapes of M̂) with each edge replaced by its own expanded path in `through`.
+fn expand(path: &[usize], through: &PairTable<Vec<usize>>) -> Vec<usize> {
+    let mut full = vec![path[0]];
+    for edge in path.windows(2) {
+        full.extend_from_slice(&through[(edge[0], edge[1])][1..]);
+    }
+    full
+}
+
 impl Improvement {
+    /// For each map of M̂ (the graph's pairs), its path expanded into original maps: the
+    /// shapes from `i` to `j` whose original maps, composed, give m̂_ij.
+    ///
+    /// # Complexity
+    /// O(rounds · E · path length) for E maps: no pair outside the graph is visited.
+    pub fn graph_paths(&self) -> PairTable<Vec<usize>> {
+        // The original maps' own one-edge paths, then each round's paths through them.
+        let mut expanded: PairTable<Vec<usize>> = self.maps.table().map(|(i, j), _| vec![i, j]);
+        for iteration in self.iterations.iter().filter(|it| !it.paths.is_empty()) {
+            expanded = iteration.paths.par_map(|_, path| expand(path, &expanded));
+        }
+        expanded
+    }
+
     /// For each ordered pair with a final map, its path expanded into original maps: the
     /// shapes from `i` to `j` whose original maps, composed, give m̂_ij
     /// ([`Improvement::final_map`]). A sparse graph's other pairs get their completion's path;
     /// a pair no path reaches has none.
+    ///
+    /// # Complexity
+    /// [`Improvement::graph_paths`], and for a sparse graph one whole search per shape and
+    /// memory for n² paths: for collections within [`crate::RunOptions::complete_limit`].
     pub fn expanded_paths(&self) -> PairTable<Vec<usize>> {
-        let n = self.maps.shape_count();
-        // The original maps' own one-edge paths, then each round's paths through them.
-        let mut expanded: PairTable<Vec<usize>> = self.maps.table().map(|(i, j), _| vec![i, j]);
-        let expand = |path: &[usize], through: &PairTable<Vec<usize>>| -> Vec<usize> {
-            let mut full = vec![path[0]];
-            for edge in path.windows(2) {
-                full.extend_from_slice(&through[(edge[0], edge[1])][1..]);
-            }
-            full
+        let mut expanded = self.graph_paths();
+        let Some(trees) = &self.completion else {
+            return expanded;
         };
-        for iteration in self.iterations.iter().filter(|it| !it.paths.is_empty()) {
-            expanded = iteration.paths.map(|_, path| expand(path, &expanded));
-        }
-        if let Some(trees) = &self.completion {
-            for i in 0..n {
-                for j in (0..n).filter(|&j| j != i && !self.maps.table().contains(i, j)) {
-                    let path = trees.path(i, j);
-                    if !path.is_empty() {
-                        let full = expand(&path, &expanded);
-                        expanded.insert(i, j, full);
-                    }
-                }
+        let n = self.maps.shape_count();
+        let table = self.maps.table();
+        let rows: Vec<Vec<(usize, Vec<usize>)>> = (0..n)
+            .into_par_iter()
+            .map_init(
+                || trees.searcher(),
+                |searcher, i| {
+                    let tree = searcher.tree(i);
+                    (0..n)
+                        .filter(|&j| j != i && !table.contains(i, j))
+                        .filter_map(|j| {
+                            let path = tree.path(j);
+                            (!path.is_empty()).then(|| (j, expand(&path, &expanded)))
+                        })
+                        .collect()
+                },
+            )
+            .collect();
+        for (i, row) in rows.into_iter().enumerate() {
+            for (j, path) in row {
+                expanded.insert(i, j, path);
             }
         }
         expanded
@@ -300,6 +330,10 @@ impl Improvement {
     ///
     /// # Errors
     /// [`Error::InvalidMaps`] when the pair has no map and no path (a disconnected graph).
+    ///
+    /// # Complexity
+    /// A copy of M̂'s map, or one search stopped at `j` ([`PathTrees::path`]) and the
+    /// composition along its path.
     pub fn final_map(&self, i: usize, j: usize) -> Result<ContourMap> {
         match (self.maps.get(i, j), &self.completion) {
             (Some(map), _) => Ok(map.clone()),
@@ -313,30 +347,111 @@ impl Improvement {
     ///
     /// # Errors
     /// As [`Improvement::final_map`].
+    ///
+    /// # Complexity
+    /// For a sparse graph one whole search per shape, in parallel, and n(n − 1) · N images.
     pub fn complete_maps(&self) -> Result<MapCollection> {
         let Some(trees) = &self.completion else {
             return Ok(self.maps.clone());
         };
         let n = self.maps.shape_count();
-        let missing: Vec<(usize, usize)> = (0..n)
-            .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .filter(|&(i, j)| i != j && self.maps.get(i, j).is_none())
-            .collect();
-        let composed: Vec<Result<ContourMap>> = missing
-            .par_iter()
-            .map(|&(i, j)| trees.compose(&self.maps, i, j))
+        let table = self.maps.table();
+        let rows: Vec<Vec<(usize, Result<ContourMap>)>> = (0..n)
+            .into_par_iter()
+            .map_init(
+                || trees.searcher(),
+                |searcher, i| {
+                    let tree = searcher.tree(i);
+                    (0..n)
+                        .filter(|&j| j != i && !table.contains(i, j))
+                        .map(|j| (j, tree.compose(&self.maps, j)))
+                        .collect()
+                },
+            )
             .collect();
         let mut complete = self.maps.clone();
-        for (&(i, j), map) in missing.iter().zip(composed) {
-            complete.insert(i, j, map?)?;
+        for (i, row) in rows.into_iter().enumerate() {
+            for (j, map) in row {
+                complete.insert(i, j, map?)?;
+            }
         }
         Ok(complete)
     }
 
+    /// The final maps ([`Improvement::final_map`]) of `pairs` (ordered pairs of distinct
+    /// shapes), in one collection: each source searched once for all of its pairs, in
+    /// parallel.
+    ///
+    /// # Errors
+    /// As [`Improvement::final_map`], and [`Error::InvalidMaps`] for a pair that is not two
+    /// distinct shapes of the collection.
+    ///
+    /// # Complexity
+    /// One search per source of `pairs`, stopped at its farthest target, and one composition
+    /// per pair: memory for `pairs` maps only.
+    pub fn final_maps_of(&self, pairs: &[(usize, usize)]) -> Result<MapCollection> {
+        let n = self.maps.shape_count();
+        if let Some(&(i, j)) = pairs.iter().find(|&&(i, j)| i == j || i >= n || j >= n) {
+            return Err(Error::InvalidMaps(format!(
+                "({i}, {j}) is not a pair of distinct shapes among {n}"
+            )));
+        }
+        let mut targets: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(i, j) in pairs {
+            targets[i].push(j);
+        }
+        let rows: Vec<Vec<(usize, Result<ContourMap>)>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut wanted = targets[i].clone();
+                wanted.sort_unstable();
+                wanted.dedup();
+                let (own, composed): (Vec<usize>, Vec<usize>) = wanted
+                    .into_iter()
+                    .partition(|&j| self.maps.get(i, j).is_some());
+                let mut out: Vec<(usize, Result<ContourMap>)> = own
+                    .into_iter()
+                    .map(|j| (j, Ok(self.maps.get(i, j).expect("own map").clone())))
+                    .collect();
+                match (&self.completion, composed.is_empty()) {
+                    (_, true) => {}
+                    (Some(trees), false) => {
+                        let paths = trees.searcher().paths(i, &composed);
+                        out.extend(composed.iter().zip(&paths).map(|(&j, path)| {
+                            let map = if path.is_empty() {
+                                Err(Error::InvalidMaps(format!(
+                                    "no path of maps from shape {i} to shape {j}: the map graph \
+                                     is not connected"
+                                )))
+                            } else {
+                                self.maps.compose_path(path)
+                            };
+                            (j, map)
+                        }));
+                    }
+                    (None, false) => out.extend(composed.iter().map(|&j| {
+                        (
+                            j,
+                            Err(Error::InvalidMaps(format!("no map from shape {i} to {j}"))),
+                        )
+                    })),
+                }
+                out
+            })
+            .collect();
+        let mut maps = MapCollection::new(self.maps.sizes().to_vec());
+        for (i, row) in rows.into_iter().enumerate() {
+            for (j, map) in row {
+                maps.insert(i, j, map?)?;
+            }
+        }
+        Ok(maps)
+    }
+
     /// Builds the result of Algorithm 1 or a baseline. A sparse graph's maps are completed
-    /// along `trees` when given (the shortest paths already found under the last row's costs),
-    /// else along shortest paths under the last row's edge costs (lengths within `tolerance` ×
-    /// the largest cost tie).
+    /// along `trees` when given (the paths under the last row's costs), else along shortest
+    /// paths under the last row's edge costs (lengths within `tolerance` × the largest cost
+    /// tie).
     fn new(
         maps: MapCollection,
         iterations: Vec<Iteration>,
@@ -362,22 +477,157 @@ impl Improvement {
     }
 
     /// For each original map m_ij, how many final maps (of ordered pairs of distinct shapes)
-    /// use it in their expanded path (the paper's Fig. 7c).
+    /// use it in their expanded path (the paper's Fig. 7c): M̂'s own maps, and for a sparse
+    /// graph every other pair's composition along its path.
+    ///
+    /// # Complexity
+    /// O(E · path length) for M̂'s maps; for a sparse graph one whole search per shape, each
+    /// followed by one pass over its tree that adds, for each original map in the expansion
+    /// of a tree edge, the number of pairs below that edge (a pair counts a map once, at the
+    /// edge nearest the source that uses it): O(n · (E log E + n · edge expansion)) time and
+    /// O(E) memory per thread, no path of a pair outside the graph written out.
     pub fn usage(&self) -> PairTable<usize> {
-        // (uses, the last final map counted) per original map, so a path through it twice
-        // counts once.
-        let mut uses: PairTable<(usize, usize)> = self.maps.table().map(|_, _| (0, usize::MAX));
-        for (pair, (_, path)) in self.expanded_paths().iter().enumerate() {
-            for edge in path.windows(2) {
-                let entry = uses
-                    .get_mut(edge[0], edge[1])
-                    .expect("expanded paths run through original maps");
-                if entry.1 != pair {
-                    *entry = (entry.0 + 1, pair);
+        let graph = self.graph_paths();
+        let n = self.maps.shape_count();
+        // The original maps, numbered in row-major order, and each map of M̂'s expansion into
+        // them.
+        let mut next = 0u32;
+        let number: PairTable<u32> = self.maps.table().map(|_, _| {
+            next += 1;
+            next - 1
+        });
+        let lists: PairTable<Vec<u32>> = graph.map(|_, path| {
+            path.windows(2)
+                .map(|e| {
+                    *number
+                        .get(e[0], e[1])
+                        .expect("expanded paths run through original maps")
+                })
+                .collect()
+        });
+        let m = next as usize;
+        let counts = (0..n)
+            .into_par_iter()
+            .fold(
+                || UsageCount::new(n, m, self.completion.as_ref()),
+                |mut count, i| {
+                    count.source(i, &lists);
+                    count
+                },
+            )
+            .map(|count| count.counts)
+            .reduce(
+                || vec![0; m],
+                |mut a, b| {
+                    a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+                    a
+                },
+            );
+        number.map(|_, &k| counts[k as usize])
+    }
+}
+
+/// One thread's share of [`Improvement::usage`].
+struct UsageCount<'a> {
+    counts: Vec<usize>,
+    /// The last final map that counted each original map, so a path through it twice counts
+    /// once.
+    seen: Vec<u64>,
+    stamp: u64,
+    /// For the tree pass: how many tree edges on the way down use each original map.
+    active: Vec<u32>,
+    searcher: Option<paths::Searcher<'a>>,
+    /// Per shape: the pairs below it in the tree that are not maps of M̂; its first child
+    /// and next sibling in the tree; whether it is a neighbour of the source.
+    below: Vec<usize>,
+    first_child: Vec<u32>,
+    next_sibling: Vec<u32>,
+    neighbour: Vec<bool>,
+}
+
+impl<'a> UsageCount<'a> {
+    fn new(n: usize, maps: usize, completion: Option<&'a PathTrees>) -> Self {
+        let tree_arrays = if completion.is_some() { n } else { 0 };
+        UsageCount {
+            counts: vec![0; maps],
+            seen: vec![u64::MAX; maps],
+            stamp: 0,
+            active: vec![0; if completion.is_some() { maps } else { 0 }],
+            searcher: completion.map(PathTrees::searcher),
+            below: vec![0; tree_arrays],
+            first_child: vec![u32::MAX; tree_arrays],
+            next_sibling: vec![u32::MAX; tree_arrays],
+            neighbour: vec![false; tree_arrays],
+        }
+    }
+
+    /// Counts the uses by the final maps from shape `i`.
+    fn source(&mut self, i: usize, lists: &PairTable<Vec<u32>>) {
+        for (_, list) in lists.row(i) {
+            self.stamp += 1;
+            for &e in list {
+                let e = e as usize;
+                if self.seen[e] != self.stamp {
+                    self.seen[e] = self.stamp;
+                    self.counts[e] += 1;
                 }
             }
         }
-        uses.map(|_, &(count, _)| count)
+        let Some(searcher) = self.searcher.as_mut() else {
+            return;
+        };
+        let tree = searcher.tree(i);
+        for (j, _) in lists.row(i) {
+            self.neighbour[j] = true;
+        }
+        let settled: Vec<usize> = tree.settled().collect();
+        for &v in settled.iter().rev() {
+            if v != i && !self.neighbour[v] {
+                self.below[v] += 1;
+            }
+            if let Some(p) = tree.predecessor(v) {
+                self.below[p] += self.below[v];
+                self.next_sibling[v] = self.first_child[p];
+                self.first_child[p] = v as u32;
+            }
+        }
+        // Depth first from the source: entering v from its predecessor p, each original map
+        // of m̂_pv's expansion not already used above counts once for every pair below v.
+        let mut stack: Vec<(usize, bool)> = vec![(i, false)];
+        while let Some((v, leaving)) = stack.pop() {
+            if let Some(p) = tree.predecessor(v) {
+                let list = &lists[(p, v)];
+                if leaving {
+                    for &e in list {
+                        self.active[e as usize] -= 1;
+                    }
+                    continue;
+                }
+                for &e in list {
+                    let e = e as usize;
+                    if self.active[e] == 0 {
+                        self.counts[e] += self.below[v];
+                    }
+                    self.active[e] += 1;
+                }
+                stack.push((v, true));
+            }
+            let mut child = self.first_child[v];
+            while child != u32::MAX {
+                if self.below[child as usize] > 0 {
+                    stack.push((child as usize, false));
+                }
+                child = self.next_sibling[child as usize];
+            }
+        }
+        for &v in &settled {
+            self.below[v] = 0;
+            self.first_child[v] = u32::MAX;
+            self.next_sibling[v] = u32::MAX;
+        }
+        for (j, _) in lists.row(i) {
+            self.neighbour[j] = false;
+        }
     }
 }
 
@@ -387,8 +637,10 @@ impl Improvement {
 /// See [`improve`] for the arguments.
 ///
 /// # Complexity
-/// Per iteration: n³/6 triangles × 6 cycles × N points, one LP, n Dijkstra runs O(n²) each, and
-/// n² compositions along paths; with `consensus`, 4 (n − 2) N lookups more per rerouted map.
+/// Per iteration, for a graph of E maps and T triangles (n³/6 for a complete one): 6 · N
+/// lookups per triangle, one LP, one search per shape stopped at its farthest rerouted map
+/// ([`reroute`]), and one composition per rerouted map; with `consensus`, 4 N lookups more
+/// per rerouted map and common neighbour of its two shapes. No table over all n² pairs.
 fn algorithm1(
     maps: &MapCollection,
     metrics: &[Metric],
@@ -532,9 +784,16 @@ fn trees_on(weights: &PairTable<f64>, tolerance: f64) -> PathTrees {
 
 /// One rerouting step: shortest paths under the edge `weights` ([`graph_costs`]) through the
 /// pairs that have maps, and every map replaced by the composition along its path, except
-/// that a pair whose weight is at most `keep` keeps its own map. Returns the path trees
-/// (shortest paths all), the path each pair took, the new collection and how many maps
+/// that a pair whose weight is at most `keep` keeps its own map. Returns the paths (to find
+/// any pair's on demand), the path each pair took, the new collection and how many maps
 /// changed.
+///
+/// # Complexity
+/// One search per shape, stopped once every map from it that is rerouted has its path (the
+/// path of m_ij is found before the search passes the edge's own cost; see [`PathTrees`]):
+/// O(Σ_i B_i log B_i) for B_i the shapes and edges within that reach of i, never more than
+/// O(n · E log E), and O(E) memory besides one O(n) search per thread. Then one composition
+/// per rerouted map.
 fn reroute(
     current: &MapCollection,
     weights: &PairTable<f64>,
@@ -542,13 +801,29 @@ fn reroute(
     keep: Option<f64>,
 ) -> Result<(PathTrees, PairTable<Vec<usize>>, MapCollection, usize)> {
     let trees = trees_on(weights, tolerance);
-    let paths = current.table().map(|(i, j), _| {
-        if keep.is_some_and(|limit| weights[(i, j)] <= limit) {
-            vec![i, j]
-        } else {
-            trees.path(i, j)
+    let n = current.shape_count();
+    let table = current.table();
+    let found: Vec<Vec<(usize, Vec<usize>)>> = (0..n)
+        .into_par_iter()
+        .map_init(
+            || trees.searcher(),
+            |searcher, i| {
+                let targets: Vec<usize> = table
+                    .row(i)
+                    .map(|(j, _)| j)
+                    .filter(|&j| !keep.is_some_and(|limit| weights[(i, j)] <= limit))
+                    .collect();
+                let paths = searcher.paths(i, &targets);
+                targets.into_iter().zip(paths).collect()
+            },
+        )
+        .collect();
+    let mut paths = table.map(|(i, j), _| vec![i, j]);
+    for (i, row) in found.into_iter().enumerate() {
+        for (j, path) in row {
+            paths.insert(i, j, path);
         }
-    });
+    }
     let next = compose_all(current, &paths)?;
     let changed = current
         .pairs()

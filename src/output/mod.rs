@@ -25,9 +25,11 @@ use crate::eval::{Accuracy, Stats};
 use crate::pipeline::RunResult;
 use crate::{Error, PairTable, Progress, Result};
 
-/// Writes every table of a run into `staging`: `shapes.csv`, points, maps, `pairs.csv`, `iterations.csv`,
-/// `usage.csv`, `usage.dot`, `confidence.csv`, `order.csv` and `summary.json` (which lists
-/// `skipped`, the files a `--skip-bad` run left out). `progress` advances once per table.
+/// Writes every table of a run into `staging`: `shapes.csv`, points, maps, for a sparse graph
+/// `graph_costs.csv` and `maps/graph.npy` (what any pair's final map is composed from, see
+/// [`crate::FinalMaps`]), `pairs.csv`, `iterations.csv`, `usage.csv`, `usage.dot`,
+/// `confidence.csv`, `order.csv` and `summary.json` (which lists `skipped`, the files a
+/// `--skip-bad` run left out). `progress` advances once per table.
 ///
 /// # Errors
 /// [`Error::Io`] when a file cannot be written.
@@ -39,11 +41,12 @@ pub fn write_run(
 ) -> Result<()> {
     let started = std::time::Instant::now();
     let names = result.names();
-    let steps: [&dyn Fn() -> Result<()>; 10] = [
+    let steps: [&dyn Fn() -> Result<()>; 11] = [
         &|| run_tables::write_shapes(result, staging),
         &|| maps::write_points(&result.shapes, staging),
         &|| maps::write_maps(&result.initial, &names, "initial", staging),
         &|| maps::write_maps(result.final_maps(), &names, "final", staging),
+        &|| maps::write_graph(result, &names, staging),
         &|| pairs::write_pairs(result, &names, staging),
         &|| run_tables::write_iterations(result, staging),
         &|| run_tables::write_usage(result, &names, staging),

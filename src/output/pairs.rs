@@ -15,7 +15,12 @@ pub(super) fn write_pairs(result: &RunResult, names: &[String], staging: &Stagin
     let first = &result.accuracy[0];
     let last = result.accuracy.last().expect("at least M⁰ is evaluated");
     let first_lp = &result.improvement.iterations[0].lp;
-    let paths = result.improvement.expanded_paths();
+    // Every pair's path when every pair has a final map here, else the graph's own.
+    let paths = if result.completed.is_some() {
+        result.improvement.expanded_paths()
+    } else {
+        result.improvement.graph_paths()
+    };
     let mut header = vec!["source", "target", "dtw_cost", "lp_cost", "path"];
     if truth {
         header.extend([

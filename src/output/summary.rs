@@ -2,7 +2,7 @@
 
 use super::{stats, Staging};
 use crate::eval::{Accuracy, Stats};
-use crate::pipeline::RunResult;
+use crate::pipeline::{AccuracyPairs, RunResult};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::time::Instant;
@@ -37,6 +37,13 @@ struct Summary<'a> {
     /// Ordered pairs whose final map is in `maps/final.*`: every pair, except for a sparse
     /// graph past the completion limit.
     final_maps: usize,
+    /// Which ordered pairs the final errors are over: `"all"`, or `{"sampled": K}` for a fixed
+    /// random sample of K pairs when a sparse graph's final maps are not all materialised.
+    accuracy_pairs: serde_json::Value,
+    /// For a sparse graph, the absolute path-length tolerance its final paths were found
+    /// under (`ImproveOptions::path_tolerance` × the largest edge cost of `graph_costs.csv`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    path_tolerance: Option<f64>,
     consistency: Before<f64>,
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
@@ -64,7 +71,7 @@ pub(super) fn write_summary(
 ) -> Result<()> {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
-    let last = result.accuracy.last().expect("at least M⁰ is evaluated");
+    let last = result.final_accuracy();
     let both = |pick: fn(&Accuracy) -> Option<f64>| {
         Some(Before {
             initial: stats(first, pick)?,
@@ -82,6 +89,11 @@ pub(super) fn write_summary(
         lp_solves: improvement.iterations.len(),
         matched_pairs: result.initial.len() / 2,
         final_maps: result.final_maps().len(),
+        accuracy_pairs: match result.accuracy_pairs {
+            AccuracyPairs::All => serde_json::json!("all"),
+            AccuracyPairs::Sampled(k) => serde_json::json!({ "sampled": k }),
+        },
+        path_tolerance: improvement.completion.as_ref().map(|t| t.tolerance()),
         consistency: Before {
             initial: improvement.iterations[0].consistency,
             last: improvement.iterations.last().expect("one row").consistency,

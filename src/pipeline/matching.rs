@@ -16,7 +16,7 @@ pub fn neighbor_pairs(shapes: &[PreparedShape], neighbors: Option<usize>) -> Vec
     let n = shapes.len();
     match neighbors {
         Some(k) if k + 1 < n => {
-            let descriptors: Vec<Vec<f64>> = shapes
+            let descriptors: Vec<crate::neighbors::Descriptor> = shapes
                 .iter()
                 .map(|s| crate::neighbors::descriptor(&s.shape))
                 .collect();

@@ -47,6 +47,52 @@ pub struct RunOptions {
 /// of 256 points.
 pub const DEFAULT_COMPLETE_LIMIT: usize = 1 << 27;
 
+/// How many ordered pairs the accuracy of a sparse graph's final maps is estimated from when
+/// they are not all materialised ([`RunOptions::complete_limit`]): a fixed random sample
+/// ([`accuracy_sample`]). Its standard error on a mean label error is at most 0.5/√10,000 =
+/// 0.005.
+pub const ACCURACY_SAMPLE: usize = 10_000;
+
+/// Which final maps the last accuracy table of a run covers ([`RunResult::final_accuracy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccuracyPairs {
+    /// Every ordered pair's final map.
+    All,
+    /// A fixed random sample of this many ordered pairs ([`accuracy_sample`]).
+    Sampled(usize),
+}
+
+/// `count` distinct ordered pairs of distinct shapes among `n`, drawn uniformly at random
+/// from a fixed seed (splitmix64), in row-major order: the same pairs on every run of the same
+/// number of shapes. All pairs when `count` ≥ n(n − 1).
+///
+/// # Complexity
+/// O(count log count).
+pub fn accuracy_sample(n: usize, count: usize) -> Vec<(usize, usize)> {
+    let total = n.saturating_mul(n.saturating_sub(1));
+    if count >= total {
+        return (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .collect();
+    }
+    let mut state = 0x5EED_0F_C0_27_00_u64 ^ n as u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut chosen = std::collections::BTreeSet::new();
+    while chosen.len() < count {
+        // A pair index in [0, n(n − 1)): source, then the target among the other n − 1.
+        let k = (next() % total as u64) as usize;
+        let (i, t) = (k / (n - 1), k % (n - 1));
+        chosen.insert((i, if t >= i { t + 1 } else { t }));
+    }
+    chosen.into_iter().collect()
+}
+
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
@@ -133,8 +179,15 @@ pub struct RunResult {
     /// ([`Improvement::complete_maps`]) when it fits [`RunOptions::complete_limit`].
     pub completed: Option<MapCollection>,
     /// Accuracy of every map of every iterate, `accuracy[k]` for Mᵏ (the last: of every
-    /// final map, also the completed ones of a sparse graph).
+    /// final map of [`RunResult::final_maps`], also the completed ones of a sparse graph
+    /// within [`RunOptions::complete_limit`]).
     pub accuracy: Vec<PairTable<Accuracy>>,
+    /// For a sparse graph whose final maps were not all materialised, and that has truth: the
+    /// accuracy of the final maps of a fixed random sample of [`ACCURACY_SAMPLE`] ordered
+    /// pairs, composed for it ([`accuracy_sample`]).
+    pub sampled_accuracy: Option<PairTable<Accuracy>>,
+    /// Which pairs the final accuracy (`summary.json`'s) is over: all, or the sample.
+    pub accuracy_pairs: AccuracyPairs,
     /// The shapes seriated by how much their original maps distort them (`order.csv`: spectral
     /// seriation of the maps' curvature misfit and Procrustes distance): a morph's frames in order, up to reversal.
     pub order: Vec<usize>,
@@ -153,6 +206,14 @@ impl RunResult {
     /// not fit [`RunOptions::complete_limit`] (then see [`Improvement::final_map`]).
     pub fn final_maps(&self) -> &MapCollection {
         self.completed.as_ref().unwrap_or(&self.improvement.maps)
+    }
+
+    /// The accuracy of the final maps that `summary.json` reports: every pair's, or, past
+    /// [`RunOptions::complete_limit`], the sample's ([`RunResult::accuracy_pairs`]).
+    pub fn final_accuracy(&self) -> &PairTable<Accuracy> {
+        self.sampled_accuracy
+            .as_ref()
+            .unwrap_or_else(|| self.accuracy.last().expect("at least M⁰ is evaluated"))
     }
 
     /// True when any shape has labels or landmarks.
@@ -275,6 +336,23 @@ pub fn run_on_maps(
         }
         _ => None,
     };
+    let (accuracy_pairs, sampled_accuracy) = match (&improvement.completion, &completed) {
+        (Some(_), None) => {
+            let n = initial.shape_count();
+            let pairs = accuracy_sample(n, ACCURACY_SAMPLE);
+            let sampled = if truth.iter().any(Truth::is_some) {
+                let maps = improvement.final_maps_of(&pairs)?;
+                let started = Instant::now();
+                let accuracy = evaluate(&maps, &truth, &metrics);
+                evaluate_seconds += started.elapsed().as_secs_f64();
+                Some(accuracy)
+            } else {
+                None
+            };
+            (AccuracyPairs::Sampled(pairs.len()), sampled)
+        }
+        _ => (AccuracyPairs::All, None),
+    };
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
     let order = crate::structure::collection_order(&points, &initial);
     let timings = Timings {
@@ -291,6 +369,8 @@ pub fn run_on_maps(
         improvement,
         completed,
         accuracy,
+        sampled_accuracy,
+        accuracy_pairs,
         order,
         timings,
         options: options.clone(),

@@ -82,7 +82,7 @@ fn stats(accuracy: &PairTable<Accuracy>, pick: fn(&Accuracy) -> Option<f64>) -> 
 fn summary(result: &RunResult, html: &mut String) {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
-    let last = result.accuracy.last().unwrap_or(first);
+    let last = result.final_accuracy();
     let points = result.shapes.first().map_or(0, |s| s.shape.len());
     html.push_str(
         "<table><thead><tr><th></th><th>initial</th><th>final</th></tr></thead><tbody>\n",
@@ -241,7 +241,7 @@ fn pairs_table(result: &RunResult, html: &mut String) {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
     let last = result.accuracy.last().unwrap_or(first);
-    let paths = improvement.expanded_paths();
+    let paths = improvement.graph_paths();
     let lp = &improvement.iterations[0].lp;
     html.push_str(
         "<p>Click a column header to sort.</p><div class=\"scroll\"><table class=\"sortable\"><thead><tr>\
