@@ -19,7 +19,7 @@
 //! warp is a map of the plane, the truth is exact, not annotated.
 
 use contourmaps::Contour;
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 use std::path::{Path, PathBuf};
 
 /// Vertices of each warped outline.
@@ -30,8 +30,6 @@ const LANDMARKS: usize = 8;
 const PARTS: usize = 4;
 /// Gaussian bumps per warp.
 const BUMPS: usize = 4;
-/// Bump widths, as fractions of the outline's diagonal.
-const WIDTHS: (f64, f64) = (0.15, 0.4);
 
 #[path = "common/truth.rs"]
 mod truth;
@@ -39,6 +37,9 @@ use truth::write_shape;
 #[path = "common/splitmix.rs"]
 mod splitmix;
 use splitmix::Rng;
+#[path = "common/warp.rs"]
+mod warp;
+use warp::{bounds, densify, Warp};
 
 fn read_mpeg7(path: &Path) -> Vec<Point2<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -53,81 +54,6 @@ fn read_mpeg7(path: &Path) -> Vec<Point2<f64>> {
             Point2::new(it.next().expect("x"), -it.next().expect("y"))
         })
         .collect()
-}
-
-/// `count` points equally spaced in arc length along the closed polygon, from vertex 0.
-fn densify(polygon: &[Point2<f64>], count: usize) -> Vec<Point2<f64>> {
-    let n = polygon.len();
-    let lengths: Vec<f64> = (0..n)
-        .map(|i| (polygon[(i + 1) % n] - polygon[i]).norm())
-        .collect();
-    let total: f64 = lengths.iter().sum();
-    let mut out = Vec::with_capacity(count);
-    let (mut edge, mut start) = (0, 0.0);
-    for k in 0..count {
-        let s = total * k as f64 / count as f64;
-        while start + lengths[edge] < s {
-            start += lengths[edge];
-            edge += 1;
-        }
-        let t = (s - start) / lengths[edge].max(f64::MIN_POSITIVE);
-        out.push(polygon[edge] + (polygon[(edge + 1) % n] - polygon[edge]) * t);
-    }
-    out
-}
-
-struct Warp {
-    centres: Vec<Point2<f64>>,
-    amplitudes: Vec<Vector2<f64>>,
-    widths: Vec<f64>,
-}
-
-impl Warp {
-    fn random(rng: &mut Rng, lo: Point2<f64>, hi: Point2<f64>, strength: f64) -> Self {
-        let diagonal = (hi - lo).norm();
-        let mut warp = Warp {
-            centres: Vec::new(),
-            amplitudes: Vec::new(),
-            widths: Vec::new(),
-        };
-        for _ in 0..BUMPS {
-            let width = diagonal * rng.range(WIDTHS.0, WIDTHS.1);
-            // A bump's displacement gradient peaks at |a| / (σ √e).
-            let size = strength * width * std::f64::consts::E.sqrt() * rng.range(0.3, 1.0);
-            let angle = rng.range(0.0, std::f64::consts::TAU);
-            warp.centres
-                .push(Point2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y)));
-            warp.amplitudes
-                .push(Vector2::new(angle.cos(), angle.sin()) * size);
-            warp.widths.push(width);
-        }
-        warp
-    }
-
-    fn apply(&self, p: Point2<f64>) -> Point2<f64> {
-        let shift: Vector2<f64> = (0..self.centres.len())
-            .map(|k| {
-                let spread = 2.0 * self.widths[k] * self.widths[k];
-                self.amplitudes[k] * (-(p - self.centres[k]).norm_squared() / spread).exp()
-            })
-            .sum();
-        p + shift
-    }
-}
-
-fn bounds(points: &[Point2<f64>]) -> (Point2<f64>, Point2<f64>) {
-    points.iter().fold(
-        (
-            Point2::new(f64::MAX, f64::MAX),
-            Point2::new(f64::MIN, f64::MIN),
-        ),
-        |(lo, hi), p| {
-            (
-                Point2::new(lo.x.min(p.x), lo.y.min(p.y)),
-                Point2::new(hi.x.max(p.x), hi.y.max(p.y)),
-            )
-        },
-    )
 }
 
 fn write_class(
@@ -156,7 +82,7 @@ fn write_class(
             attempts < 100 * count,
             "{class}: warps keep crossing; lower --strength"
         );
-        let warp = Warp::random(rng, lo, hi, strength);
+        let warp = Warp::random(rng, lo, hi, strength, BUMPS);
         let angle = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
         let scale = 2f64.powf(rng.range(-1.0, 1.0));
         let (sin, cos) = angle.sin_cos();

@@ -724,6 +724,28 @@ mod tests {
     }
 
     #[test]
+    fn the_sparse_fiedler_vector_orders_a_path() {
+        // A path graph 0 – 1 – … – 49 with unit weights, its shapes renumbered: the Fiedler
+        // vector is cos(π (k + ½) / n) along the path, monotone, so the order is the path.
+        let n = 50;
+        let perm: Vec<usize> = (0..n).map(|k| (k * 17 + 3) % n).collect();
+        let mut adjacency: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        for k in 0..n - 1 {
+            let (a, b) = (perm[k], perm[k + 1]);
+            adjacency[a].push((b as u32, 1.0));
+            adjacency[b].push((a as u32, 1.0));
+        }
+        let x = fiedler_vector(&adjacency);
+        let along: Vec<f64> = perm.iter().map(|&s| x[s]).collect();
+        let sign = along[0].signum();
+        for k in 0..n {
+            let expected = (std::f64::consts::PI * (k as f64 + 0.5) / n as f64).cos();
+            let scale = (2.0 / n as f64).sqrt();
+            assert!((sign * along[k] - scale * expected).abs() < 1e-6, "{k}");
+        }
+    }
+
+    #[test]
     fn dot_lists_the_heaviest_edges() {
         let names: Vec<String> = ["a", "b", "c"].map(String::from).to_vec();
         let flat = [0, 3, 0, 2, 0, 1, 0, 1, 0];

@@ -423,6 +423,64 @@ fn front_end_options_are_checked_and_recorded() {
     assert_eq!(summary["options"]["neighbors"], 2);
     assert!(summary["matched_pairs"].as_u64().unwrap() < 15, "{summary}");
     assert_eq!(summary["final_maps"], 30);
+    assert_eq!(summary["accuracy_pairs"], "all");
+    // `compose` gives, from the graph's maps and costs alone, the map the run completed and
+    // wrote for every pair.
+    assert!(sparse.join("graph_costs.csv").exists() && sparse.join("maps/graph.npy").exists());
+    let composed = |args: &[&str]| {
+        let result = binary()
+            .args(["compose", sparse.to_str().unwrap()])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            result.status.success(),
+            "{}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        String::from_utf8(result.stdout).unwrap()
+    };
+    let written = fs::read_to_string(sparse.join("maps/final.csv")).unwrap();
+    let rows_of = |text: &str, source: &str, target: Option<&str>| -> Vec<String> {
+        text.lines()
+            .filter(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                f[0] == source && target.is_none_or(|t| f[1] == t)
+            })
+            .map(str::to_string)
+            .collect()
+    };
+    let graph_costs = fs::read_to_string(sparse.join("graph_costs.csv")).unwrap();
+    let in_graph = |a: &str, b: &str| {
+        graph_costs
+            .lines()
+            .any(|l| l.starts_with(&format!("{a},{b},")))
+    };
+    let outside: Vec<(String, String)> = (0..6)
+        .flat_map(|a| (0..6).map(move |b| (format!("star{a}"), format!("star{b}"))))
+        .filter(|(a, b)| a != b && !in_graph(a, b))
+        .collect();
+    assert!(!outside.is_empty(), "pairs outside the graph");
+    for (a, b) in outside.iter().take(3) {
+        let text = composed(&["--pair", &format!("{a},{b}")]);
+        assert!(text.starts_with("source,target,point,image\n"));
+        assert_eq!(rows_of(&text, a, Some(b)), rows_of(&written, a, Some(b)));
+        assert_eq!(rows_of(&text, a, Some(b)).len(), 48);
+    }
+    let from = composed(&["--from", "star2"]);
+    assert_eq!(
+        rows_of(&from, "star2", None),
+        rows_of(&written, "star2", None)
+    );
+    let file = tmp.path().join("composed.csv");
+    composed(&["--from", "star2", "--out", file.to_str().unwrap()]);
+    assert_eq!(fs::read_to_string(&file).unwrap(), from);
+    let unknown = binary()
+        .args(["compose", sparse.to_str().unwrap(), "--pair", "star1,nope"])
+        .output()
+        .unwrap();
+    assert!(!unknown.status.success());
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("nope"));
     // The front end changes the maps: plain DTW on curvature gives other ones here.
     let plain = tmp.path().join("plain");
     run(&input, &plain, &["--step-penalty", "0", "--no-render"]);

@@ -2,8 +2,9 @@
 //! most pairs, and every pair's map completed along shortest paths.
 
 use contourmaps::{
-    improve, load_collection, neighbor_pairs, prepare, run, write_run, AlignOptions, ContourMap,
-    Error, Features, ImproveOptions, MapCollection, Metric, NoProgress, RunOptions, Staging,
+    improve, load_collection, neighbor_pairs, prepare, run, write_run, AccuracyPairs, AlignOptions,
+    ContourMap, Error, Features, FinalMaps, ImproveOptions, MapCollection, Metric, NoProgress,
+    RunOptions, Staging,
 };
 use std::path::Path;
 
@@ -76,6 +77,58 @@ fn a_bad_map_in_a_sparse_graph_is_repaired_and_every_pair_completed() {
         }
     }
     assert!(result.usage().values().sum::<usize>() >= n * (n - 1));
+    assert_eq!(result.usage(), usage_from_paths(&result));
+}
+
+/// Usage as the paper defines it, counted from every final map's expanded path: for each
+/// original map, the final maps whose path runs through it (once each).
+fn usage_from_paths(result: &contourmaps::Improvement) -> contourmaps::PairTable<usize> {
+    let mut uses = result.maps.table().map(|_, _| 0usize);
+    for (_, path) in result.expanded_paths().iter() {
+        let mut edges: Vec<(usize, usize)> = path.windows(2).map(|e| (e[0], e[1])).collect();
+        edges.sort_unstable();
+        edges.dedup();
+        for (a, b) in edges {
+            *uses.get_mut(a, b).unwrap() += 1;
+        }
+    }
+    uses
+}
+
+#[test]
+fn usage_counted_per_tree_equals_usage_counted_per_path() {
+    // A ring with several bad maps, so that rounds reroute and the final paths of far pairs
+    // run through rerouted maps.
+    let (n, width) = (14, 2);
+    let (mut maps, metrics) = ring_graph(n, width, 3);
+    let p = POINTS as u32;
+    for (a, b, shift) in [(4, 5, 7), (9, 11, 2)] {
+        let forward = ContourMap::new((0..p).map(|q| (q + shift) % p).collect());
+        let backward = ContourMap::new((0..p).map(|q| (q + p - shift) % p).collect());
+        maps.insert(a, b, forward).unwrap();
+        maps.insert(b, a, backward).unwrap();
+    }
+    for options in [
+        ImproveOptions::default(),
+        ImproveOptions::default().with_noise_tolerance(0.0),
+    ] {
+        let result = improve(&maps, &metrics, None, &options, &NoProgress).unwrap();
+        assert!(result.iterations[0].maps_changed > 0);
+        assert_eq!(result.usage(), usage_from_paths(&result));
+    }
+    // A complete collection: only M̂'s own maps.
+    let mut complete = MapCollection::new(vec![POINTS; 6]);
+    for i in 0..6 {
+        for j in (0..6).filter(|&j| j != i) {
+            complete.insert(i, j, ContourMap::identity(POINTS)).unwrap();
+        }
+    }
+    let shifted = ContourMap::new((0..p).map(|q| (q + 5) % p).collect());
+    complete.insert(0, 1, shifted).unwrap();
+    let metrics = vec![Metric::Uniform { len: POINTS }; 6];
+    let options = ImproveOptions::default();
+    let result = improve(&complete, &metrics, None, &options, &NoProgress).unwrap();
+    assert_eq!(result.usage(), usage_from_paths(&result));
 }
 
 #[test]
@@ -207,4 +260,24 @@ fn airplanes_with_eight_neighbours_end_to_end() {
             complete.get(i, j).unwrap()
         );
     }
+    // Its accuracy: from the fixed sample, here every pair (380 < ACCURACY_SAMPLE), so the
+    // same as the materialised run's.
+    assert_eq!(lazy.accuracy_pairs, AccuracyPairs::All);
+    assert_eq!(lazy.final_accuracy(), last);
+    assert_eq!(result.accuracy_pairs, AccuracyPairs::All);
+    // Written, the graph's maps and costs give back every pair's final map.
+    let lazy_out = out.path().join("lazy");
+    let staging = Staging::new(&lazy_out, &[]).unwrap();
+    write_run(&lazy, &staging, &[], &NoProgress).unwrap();
+    staging.commit().unwrap();
+    let read = FinalMaps::open(&lazy_out).unwrap();
+    assert!(read.is_sparse());
+    assert_eq!(read.stored(), &lazy.improvement.maps);
+    for i in [0, 7, 19] {
+        for (j, map) in read.maps_from(i).unwrap() {
+            assert_eq!(&map, complete.get(i, j).unwrap(), "{i} → {j}");
+            assert_eq!(read.map(i, j).unwrap(), map);
+        }
+    }
+    assert!(read.shape("no such shape").is_err());
 }

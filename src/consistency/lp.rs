@@ -278,6 +278,49 @@ pub fn write_mps(triangles: &[TriangleCost], out: &mut dyn std::io::Write) -> st
     writeln!(out, "ENDATA")
 }
 
+/// What the native solver's sparse factorisation of Problem 2 needs ([`normal_fill`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NormalFill {
+    /// Variables: edges in at least one inconsistent triangle.
+    pub variables: usize,
+    /// Rows: inconsistent triangles.
+    pub rows: usize,
+    /// Entries of the lower triangle of the normal matrix M (one per pair of edges that share
+    /// a triangle, and the diagonal).
+    pub matrix_entries: usize,
+    /// Entries of the lower triangle of M's Cholesky factor in the fill-reducing (AMD) order
+    /// the solver uses: 8 bytes each in f64.
+    pub factor_entries: usize,
+}
+
+/// The size of Problem 2's normal matrix and of its sparse Cholesky factor for the triangle
+/// costs `triangles`, from a symbolic factorisation alone (nothing is solved): the memory a
+/// sparse interior-point iteration needs, for any size of collection. `None` when the
+/// symbolic factorisation fails.
+///
+/// # Complexity
+/// O(rows) to build the pattern, then the AMD ordering and symbolic factorisation, about
+/// O(factor entries).
+pub fn normal_fill(triangles: &[TriangleCost]) -> Option<NormalFill> {
+    let (problem, _) = Problem2::new(triangles);
+    let rows: Vec<[u32; 3]> = problem
+        .rows
+        .iter()
+        .map(|(r, _)| {
+            let mut r = r.map(|e| e as u32);
+            r.sort_unstable();
+            r
+        })
+        .collect();
+    let (matrix_entries, factor_entries) = ipm::normal_fill(problem.weights.len(), &rows)?;
+    Some(NormalFill {
+        variables: problem.weights.len(),
+        rows: rows.len(),
+        matrix_entries,
+        factor_entries,
+    })
+}
+
 /// Solves Problem 2 for `n` shapes and the triangle costs `triangles`.
 ///
 /// # Errors

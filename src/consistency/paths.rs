@@ -9,8 +9,8 @@
 //! settled.
 
 use crate::{ContourMap, Error, MapCollection, PairTable, Result};
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::{BTreeSet, VecDeque};
+use std::ops::Bound::{Excluded, Included, Unbounded};
 
 /// No predecessor: the source itself, or a shape the source has not reached.
 const NONE: u32 = u32::MAX;
@@ -37,17 +37,19 @@ const NONE: u32 = u32::MAX;
 ///   every case, the complete graph included; the stopping point is at most the edge's own
 ///   cost away (the direct edge reaches `j` at that length), which is what bounds a reroute
 ///   of the map `(i, j)`.
-/// * **A heap instead of the scan.** The scan's pick is found without looking at every shape.
-///   The reached shapes sit in a heap by (length, shape). Take the shortest, `L` its length,
-///   and keep taking the next while it is within the tolerance of `L` (then `L` grows to it):
-///   the *cluster*. Every shape `o` left out is longer than `L + tolerance` and its length
-///   less the tolerance is above `L` (both tested as the floating-point expressions of the
-///   test itself). Then each cluster member is better than `o` (shorter by more than the
+/// * **Ordered sets instead of the scan.** The scan's pick is found without looking at every
+///   shape. The reached shapes are kept ordered by (length, shape). Take the shortest, `L` its
+///   length, and keep taking the next while it is within the tolerance of `L` (then `L` grows
+///   to it): the *cluster*. Every shape `o` left out is longer than `L + tolerance` and its
+///   length less the tolerance is above `L` (both tested as the floating-point expressions of
+///   the test itself). Then each cluster member is better than `o` (shorter by more than the
 ///   tolerance), and `o` is better than none of them (longer than each plus the tolerance).
 ///   So in the scan, the first cluster member replaces whatever outsider was picked before it,
-///   and from then on no outsider replaces a cluster member: the scan's pick is the pick of the
-///   same scan over the cluster alone, in increasing shape number. The cluster is one shape
-///   unless lengths tie within the tolerance.
+///   and from then on no outsider replaces a cluster member: the scan's pick is the pick of
+///   the same scan over the cluster alone, in increasing shape number. A cluster whose lengths
+///   all lie within the tolerance of each other (the usual kind: one shape, or a plateau of
+///   near-zero costs) needs no scan either: there *better* means fewer edges, so the pick is
+///   its fewest-edge, lowest-numbered shape, kept in a second order ([`Searcher`]).
 ///
 /// `tests` check these paths against the O(n³) table on random complete and sparse graphs with
 /// ties.
@@ -247,34 +249,27 @@ impl Tree {
     }
 }
 
-/// A heap entry: a reached shape at the length it was reached with, shortest first, then
-/// lowest shape.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Entry {
-    length: f64,
-    shape: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap pops the greatest: reverse, so the shortest comes first.
-        other
-            .length
-            .total_cmp(&self.length)
-            .then(other.shape.cmp(&self.shape))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+/// A length as a key that orders like [`f64::total_cmp`].
+fn key(length: f64) -> u64 {
+    let bits = length.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
     }
 }
 
 /// The search of [`PathTrees`] with its working memory, reset between questions in time
 /// proportional to what the last one touched.
+///
+/// The reached, unsettled shapes (the frontier) are kept by (length, shape); those within the
+/// tolerance of the shortest, the window, also by (edges, shape). When the cluster of the
+/// type's docs is the window and spans at most the tolerance (the common case: lengths that
+/// differ by less than the tolerance, as on a plateau of near-zero costs), every member is
+/// as short as every other within the tolerance and none shorter by more, so *better* is
+/// "fewer edges" alone and the scan's pick is the window's fewest-edge, lowest-numbered shape:
+/// the first of the second order, found in O(log) instead of a pass over the cluster. Any
+/// other cluster is scanned as the docs say.
 #[derive(Debug)]
 pub struct Searcher<'a> {
     trees: &'a PathTrees,
@@ -283,9 +278,17 @@ pub struct Searcher<'a> {
     predecessor: Vec<u32>,
     done: Vec<bool>,
     target: Vec<bool>,
+    /// In the window (`by_hops`).
+    windowed: Vec<bool>,
     touched: Vec<u32>,
     settled: Vec<u32>,
-    heap: BinaryHeap<Entry>,
+    /// The frontier by (length key, shape).
+    by_length: BTreeSet<(u64, u32)>,
+    /// The window by (edges, shape).
+    by_hops: BTreeSet<(u32, u32)>,
+    /// The window's bound: the shortest frontier length plus the tolerance, as of the last
+    /// selection (it never decreases: nothing is reached shorter than the shape last settled).
+    bound: f64,
     cluster: Vec<u32>,
 }
 
@@ -299,9 +302,12 @@ impl<'a> Searcher<'a> {
             predecessor: vec![NONE; n],
             done: vec![false; n],
             target: vec![false; n],
+            windowed: vec![false; n],
             touched: Vec::new(),
             settled: Vec::new(),
-            heap: BinaryHeap::new(),
+            by_length: BTreeSet::new(),
+            by_hops: BTreeSet::new(),
+            bound: f64::NEG_INFINITY,
             cluster: Vec::new(),
         }
     }
@@ -321,10 +327,13 @@ impl<'a> Searcher<'a> {
             self.predecessor[v] = NONE;
             self.done[v] = false;
             self.target[v] = false;
+            self.windowed[v] = false;
         }
         self.touched.clear();
         self.settled.clear();
-        self.heap.clear();
+        self.by_length.clear();
+        self.by_hops.clear();
+        self.bound = f64::NEG_INFINITY;
     }
 
     fn touch(&mut self, v: usize) {
@@ -333,57 +342,88 @@ impl<'a> Searcher<'a> {
         }
     }
 
-    /// An entry still describes its shape: unsettled and at that length.
-    fn valid(&self, e: Entry) -> bool {
-        let v = e.shape as usize;
-        !self.done[v] && self.length[v].to_bits() == e.length.to_bits()
+    /// Takes `v` off the frontier (and the window).
+    fn unlink(&mut self, v: usize) {
+        if self.length[v].is_finite() {
+            self.by_length.remove(&(key(self.length[v]), v as u32));
+        }
+        if self.windowed[v] {
+            self.by_hops.remove(&(self.hops[v], v as u32));
+            self.windowed[v] = false;
+        }
     }
 
-    /// The next shape to settle: the pick of the scan over the cluster (see [`PathTrees`]).
+    /// Puts `v` on the frontier at (l, h) (and in the window if within its bound).
+    fn link(&mut self, v: usize, l: f64, h: u32) {
+        self.length[v] = l;
+        self.hops[v] = h;
+        self.by_length.insert((key(l), v as u32));
+        if l <= self.bound {
+            self.by_hops.insert((h, v as u32));
+            self.windowed[v] = true;
+        }
+    }
+
+    /// The next shape to settle: the scan's pick (see [`PathTrees`] and the type's docs).
     fn select(&mut self) -> Option<usize> {
-        let first = loop {
-            let e = self.heap.pop()?;
-            if self.valid(e) {
-                break e;
-            }
-        };
+        let &(_, first) = self.by_length.first()?;
+        let shortest = self.length[first as usize];
         let tolerance = self.trees.tolerance;
-        let mut top = first.length;
-        let mut last = first;
-        self.cluster.clear();
-        self.cluster.push(first.shape);
-        while let Some(&e) = self.heap.peek() {
-            if !self.valid(e) || e == last {
-                self.heap.pop();
-                continue;
+        let bound = shortest + tolerance;
+        if bound > self.bound {
+            let admitted: Vec<u32> = self
+                .by_length
+                .range((
+                    Excluded((key(self.bound), u32::MAX)),
+                    Included((key(bound), u32::MAX)),
+                ))
+                .map(|&(_, v)| v)
+                .collect();
+            for v in admitted {
+                let v = v as usize;
+                if !self.windowed[v] {
+                    self.by_hops.insert((self.hops[v], v as u32));
+                    self.windowed[v] = true;
+                }
             }
-            let outside = e.length > top + tolerance && e.length - tolerance > top;
-            if outside {
+            self.bound = bound;
+        }
+        let top = self
+            .by_length
+            .range(..=(key(bound), u32::MAX))
+            .next_back()
+            .map(|&(_, v)| self.length[v as usize])
+            .expect("the shortest is in the window");
+        let next = self
+            .by_length
+            .range((Excluded((key(bound), u32::MAX)), Unbounded))
+            .next()
+            .map(|&(_, v)| self.length[v as usize]);
+        let apart = |e: f64, top: f64| e > top + tolerance && e - tolerance > top;
+        let narrow = shortest >= top - tolerance && next.is_none_or(|e| apart(e, top));
+        if narrow {
+            let &(_, u) = self.by_hops.first().expect("the window is not empty");
+            return Some(u as usize);
+        }
+        // The general cluster: every frontier shape chained to the shortest by gaps within the
+        // tolerance, scanned in shape order.
+        let mut cluster = std::mem::take(&mut self.cluster);
+        cluster.clear();
+        let mut top = shortest;
+        for &(_, v) in &self.by_length {
+            let l = self.length[v as usize];
+            if !cluster.is_empty() && apart(l, top) {
                 break;
             }
-            self.heap.pop();
-            self.cluster.push(e.shape);
-            top = e.length;
-            last = e;
+            cluster.push(v);
+            top = l;
         }
-        if self.cluster.len() == 1 {
-            return Some(first.shape as usize);
-        }
-        let mut cluster = std::mem::take(&mut self.cluster);
         cluster.sort_unstable();
         let mut u = cluster[0] as usize;
         for &v in &cluster[1..] {
             let v = v as usize;
             if self.better(self.length[v], self.hops[v], self.length[u], self.hops[u]) {
                 u = v;
-            }
-        }
-        for &v in &cluster {
-            if v as usize != u {
-                self.heap.push(Entry {
-                    length: self.length[v as usize],
-                    shape: v,
-                });
             }
         }
         self.cluster = cluster;
@@ -395,16 +435,12 @@ impl<'a> Searcher<'a> {
     fn search(&mut self, source: usize, mut remaining: Option<usize>) {
         let trees = self.trees;
         self.touch(source);
-        self.length[source] = 0.0;
-        self.hops[source] = 0;
-        self.heap.push(Entry {
-            length: 0.0,
-            shape: source as u32,
-        });
+        self.link(source, 0.0, 0);
         if remaining == Some(0) {
             return;
         }
         while let Some(u) = self.select() {
+            self.unlink(u);
             self.done[u] = true;
             self.settled.push(u as u32);
             if self.target[u] {
@@ -424,13 +460,9 @@ impl<'a> Searcher<'a> {
                 let (l, h) = (length + c, hops + 1);
                 if self.better(l, h, self.length[v], self.hops[v]) {
                     self.touch(v);
-                    self.length[v] = l;
-                    self.hops[v] = h;
+                    self.unlink(v);
                     self.predecessor[v] = u as u32;
-                    self.heap.push(Entry {
-                        length: l,
-                        shape: v as u32,
-                    });
+                    self.link(v, l, h);
                 }
             }
         }
@@ -607,12 +639,15 @@ mod tests {
                 if next(100) >= density {
                     continue;
                 }
-                let c = match next(6) {
+                // Exact ties, ties within the tolerance, and chains of near-ties wider than it.
+                let c = match next(8) {
                     0 => 0.0,
                     1 => 0.25,
                     2 => 0.25 + 0.6 * tolerance,
-                    3 => 0.5,
-                    4 => 0.5 - 0.3 * tolerance,
+                    3 => 0.25 + 1.3 * tolerance,
+                    4 => 0.5,
+                    5 => 0.5 - 0.3 * tolerance,
+                    6 => 0.1 * tolerance * next(4) as f64,
                     _ => next(1000) as f64 / 1000.0,
                 };
                 costs.insert(i, j, c);
@@ -625,7 +660,7 @@ mod tests {
     #[test]
     fn stopped_searches_give_the_paths_of_the_whole_table() {
         for (seed, n, density) in [(1, 12, 100), (2, 25, 100), (3, 30, 20), (4, 40, 8)] {
-            for tolerance in [0.0, 1e-9, 0.02] {
+            for tolerance in [0.0f64, 1e-9, 0.02] {
                 let costs = random_graph(n, density, seed, tolerance.max(1e-9));
                 let table = reference(&costs, tolerance);
                 let trees = PathTrees::new(&costs, tolerance);

@@ -51,7 +51,7 @@ pub fn write_maps(
 
 /// For a sparse map graph, what any pair's final map is composed from: `graph_costs.csv`
 /// (`source,target,cost`, each ordered pair of the graph with the edge cost its final paths
-/// ran on, exact to the last bit) and, when every shape has the same number of points,
+/// ran on, exact to the last bit, `inf` for an edge no path may use) and, when every shape has the same number of points,
 /// `maps/graph.npy` (the graph's final maps, one row per row of `graph_costs.csv`). Nothing
 /// for a complete collection, whose final maps are all in `maps/final.*`.
 ///
@@ -61,10 +61,13 @@ pub(super) fn write_graph(result: &RunResult, names: &[String], staging: &Stagin
     let Some(trees) = &result.improvement.completion else {
         return Ok(());
     };
+    // One row per map of the graph, in the order of maps/graph.npy's rows; an edge no path
+    // may use (an infinite cost) reads `inf`.
     let costs = trees.edge_costs();
-    let rows = costs
-        .iter()
-        .map(|((i, j), c)| vec![names[i].clone(), names[j].clone(), c.to_string()]);
+    let rows = result.improvement.maps.pairs().map(|(i, j)| {
+        let cost = costs.get(i, j).copied().unwrap_or(f64::INFINITY);
+        vec![names[i].clone(), names[j].clone(), cost.to_string()]
+    });
     staging.write(
         "graph_costs.csv",
         &csv_bytes(&["source", "target", "cost"], rows)?,

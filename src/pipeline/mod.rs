@@ -154,8 +154,11 @@ pub struct Timings {
     pub prepare: f64,
     /// Pairwise cyclic DTW.
     pub dtw: f64,
-    /// Algorithm 1.
+    /// Algorithm 1, and for a sparse graph within [`RunOptions::complete_limit`] the
+    /// completion of every pair.
     pub optimize: f64,
+    /// The seriation of `order.csv` ([`RunResult::order`]).
+    pub order: f64,
     /// Accuracy evaluation.
     pub evaluate: f64,
 }
@@ -184,7 +187,7 @@ pub struct RunResult {
     pub accuracy: Vec<PairTable<Accuracy>>,
     /// For a sparse graph whose final maps were not all materialised, and that has truth: the
     /// accuracy of the final maps of a fixed random sample of [`ACCURACY_SAMPLE`] ordered
-    /// pairs, composed for it ([`accuracy_sample`]).
+    /// pairs (all of them when there are no more), composed for it ([`accuracy_sample`]).
     pub sampled_accuracy: Option<PairTable<Accuracy>>,
     /// Which pairs the final accuracy (`summary.json`'s) is over: all, or the sample.
     pub accuracy_pairs: AccuracyPairs,
@@ -349,15 +352,24 @@ pub fn run_on_maps(
             } else {
                 None
             };
-            (AccuracyPairs::Sampled(pairs.len()), sampled)
+            let all = pairs.len() == n * (n - 1);
+            let which = if all {
+                AccuracyPairs::All
+            } else {
+                AccuracyPairs::Sampled(pairs.len())
+            };
+            (which, sampled)
         }
         _ => (AccuracyPairs::All, None),
     };
+    let optimize_seconds = start.elapsed().as_secs_f64() - evaluate_seconds;
+    let start = Instant::now();
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
     let order = crate::structure::collection_order(&points, &initial);
     let timings = Timings {
         evaluate: evaluate_seconds,
-        optimize: start.elapsed().as_secs_f64() - evaluate_seconds,
+        optimize: optimize_seconds,
+        order: start.elapsed().as_secs_f64(),
         ..Timings::default()
     };
     Ok(RunResult {
@@ -424,4 +436,33 @@ pub fn compare(
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_accuracy_sample_is_fixed_distinct_and_uniform() {
+        let sample = accuracy_sample(300, 2_000);
+        assert_eq!(
+            sample,
+            accuracy_sample(300, 2_000),
+            "the same pairs every time"
+        );
+        assert_eq!(sample.len(), 2_000);
+        assert!(
+            sample.windows(2).all(|w| w[0] < w[1]),
+            "distinct, row-major"
+        );
+        assert!(sample.iter().all(|&(i, j)| i != j && i < 300 && j < 300));
+        // Uniform: about a third of the sources in each third, targets too (± 5 σ).
+        for pick in [|p: &(usize, usize)| p.0, |p: &(usize, usize)| p.1] {
+            let low = sample.iter().filter(|p| pick(p) < 100).count() as f64;
+            assert!((low - 2_000.0 / 3.0).abs() < 5.0 * 21.1, "{low}");
+        }
+        // No more pairs than there are: all of them.
+        assert_eq!(accuracy_sample(4, 100).len(), 12);
+        assert_eq!(accuracy_sample(4, 12), accuracy_sample(4, 1_000));
+    }
 }

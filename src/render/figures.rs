@@ -119,7 +119,13 @@ fn matrix_size(n: usize, panels: usize) -> (u32, u32) {
     (w, side + margin + 74)
 }
 
-/// Every plot a run has, with the file stem it is written under (`plots/STEM.png`).
+/// Most shapes for which the per-pair matrices, the usage graph and the report's thumbnails
+/// and pair table are drawn: past it a cell or a node is below a pixel and the report would
+/// hold one row per map; the cumulative and per-iteration plots are drawn at any size.
+pub const MAX_PICTURE_SHAPES: usize = 300;
+
+/// Every plot a run has, with the file stem it is written under (`plots/STEM.png`); past
+/// [`MAX_PICTURE_SHAPES`] shapes only the cumulative and per-iteration ones.
 pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     let n = result.shapes.len();
     let names: Vec<String> = result.shapes.iter().map(|s| s.name.clone()).collect();
@@ -173,6 +179,13 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
             }
         }
         out
+    }
+    if n > MAX_PICTURE_SHAPES {
+        // Past this, one cell per pair and one node per shape are smaller than a pixel: the
+        // matrices and the usage graph are left out (their data are in pairs.csv, usage.csv
+        // and usage.dot).
+        out.push(iterations_figure(result));
+        return out;
     }
     for kind in KINDS {
         if !first.values().any(|a| (kind.pick)(a).is_some()) {
@@ -231,13 +244,20 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
         names,
         crate::structure::usage_edges(&usage, 2 * n),
     )
-    .with_order(crate::structure::collection_order(&points, &result.initial))
+    .with_order(result.order.clone())
     .with_outlines(points.iter().map(|p| p.to_vec()).collect());
     out.push((
         "usage_graph",
         Figure::Graph(graph, GRAPH_SIZE.0, GRAPH_SIZE.1),
     ));
 
+    out.push(iterations_figure(result));
+    out
+}
+
+/// The figure of LP objective, consistency and mean errors per iteration.
+fn iterations_figure(result: &RunResult) -> (&'static str, Figure) {
+    let iterations = &result.improvement.iterations;
     let rows: Vec<f64> = (0..iterations.len()).map(|k| k as f64).collect();
     let objective = LineChart::new(
         "LP objective Σ w_e c_e per iteration",
@@ -300,9 +320,8 @@ pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     let x_hi = nice_range(0.0, (iterations.len().max(2) - 1) as f64, true).1;
     let objective = objective.with_x_range(0.0, x_hi);
     let quality = quality.with_x_range(0.0, x_hi);
-    out.push((
+    (
         "iterations",
         Figure::Lines(vec![objective, quality], LINE_SIZE.0, 640),
-    ));
-    out
+    )
 }

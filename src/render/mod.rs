@@ -52,12 +52,12 @@ pub mod transfer;
 
 pub use axes::Frame;
 pub use canvas::{Image, BACKGROUND};
-pub use figures::{figures, Figure};
+pub use figures::{figures, Figure, MAX_PICTURE_SHAPES};
 pub use graph::{GraphLayout, UsageGraph};
 pub use matrix::MatrixChart;
 pub use outline::{thumbnail, Placement};
 pub use palette::{category, hue, viridis, Color, FINAL, INITIAL, OKABE_ITO};
-pub use plot::{cumulative, stack_image, stack_svg, LineChart, Series};
+pub use plot::{cumulative, stack_image, stack_svg, LineChart, Series, CUMULATIVE_STEPS};
 pub use report::{report_html, Picture};
 pub use surface::{HAlign, Pen, Rect, Surface, TextStyle, VAlign};
 pub use svg::SvgDocument;
@@ -143,9 +143,11 @@ fn change(result: &RunResult, s: usize, t: usize) -> f64 {
 /// [`Error::InvalidOption`] (`--pair`) when a requested pair names an unknown shape, the same
 /// shape twice, or shapes without maps between them.
 pub fn transfer_pairs(result: &RunResult, options: &RenderOptions) -> Result<Vec<(usize, usize)>> {
-    let n = result.shapes.len();
-    let mut ranked: Vec<(f64, usize, usize)> = (0..n)
-        .flat_map(|s| (0..n).filter(move |&t| t != s).map(move |t| (s, t)))
+    // The pairs with maps both ways, initial and final (the graph's), in (s, t) order.
+    let mut ranked: Vec<(f64, usize, usize)> = result
+        .initial
+        .pairs()
+        .map(|(t, s)| (s, t))
         .filter(|&(s, t)| {
             result.initial.get(t, s).is_some() && result.improvement.maps.get(t, s).is_some()
         })
@@ -246,7 +248,8 @@ pub fn transfer_image(result: &RunResult, s: usize, t: usize) -> Image {
 ///
 /// # Complexity
 /// A few milliseconds per picture (0.15 s for 20 shapes, 31 files); the matrices and the pair
-/// table grow with n².
+/// table grow with the maps, and past [`MAX_PICTURE_SHAPES`] shapes are left out, the
+/// cumulative curves sampled at [`CUMULATIVE_STEPS`] fractions.
 pub fn render_run(
     result: &RunResult,
     options: &RenderOptions,

@@ -54,6 +54,16 @@ pub fn cumulative(errors: &[f64]) -> Vec<(f64, f64)> {
     let mut sorted: Vec<f64> = errors.iter().copied().filter(|e| e.is_finite()).collect();
     sorted.sort_by(f64::total_cmp);
     let m = sorted.len() as f64;
+    if sorted.len() > CUMULATIVE_STEPS {
+        // One step per value would be more steps than pixels: the curve at evenly spaced
+        // fractions instead, ends included.
+        return (0..=CUMULATIVE_STEPS)
+            .map(|s| {
+                let k = (s * (sorted.len() - 1)) / CUMULATIVE_STEPS;
+                (k as f64 / (m - 1.0), sorted[k])
+            })
+            .collect();
+    }
     let mut points = Vec::with_capacity(2 * sorted.len());
     for (k, &e) in sorted.iter().enumerate() {
         points.push((k as f64 / m, e));
@@ -61,6 +71,9 @@ pub fn cumulative(errors: &[f64]) -> Vec<(f64, f64)> {
     }
     points
 }
+
+/// Most values [`cumulative`] draws as steps; more are sampled at this many fractions.
+pub const CUMULATIVE_STEPS: usize = 4096;
 
 /// A line plot: title, axes with ticks and numbers, axis titles, a legend when there are several
 /// series.

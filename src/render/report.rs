@@ -294,7 +294,18 @@ pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture])
     html.push_str("<h2>Summary</h2>\n");
     summary(result, &mut html);
     html.push_str("<h2>Collection</h2>\n");
-    thumbnails(result, &mut html);
+    let small = result.shapes.len() <= super::figures::MAX_PICTURE_SHAPES;
+    if small {
+        thumbnails(result, &mut html);
+    } else {
+        let _ = writeln!(
+            html,
+            "<p>{} shapes: past {} the thumbnails, the matrices and the pair table are left \
+             out (see shapes.csv, pairs.csv, usage.csv).</p>",
+            result.shapes.len(),
+            super::figures::MAX_PICTURE_SHAPES
+        );
+    }
     html.push_str("<h2>Plots</h2>\n");
     pictures(plots, &mut html);
     if !transfers.is_empty() {
@@ -309,8 +320,10 @@ pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture])
     }
     html.push_str("<h2>Iterations</h2>\n");
     iteration_table(result, &mut html);
-    html.push_str("<h2>Pairs</h2>\n");
-    pairs_table(result, &mut html);
+    if small {
+        html.push_str("<h2>Pairs</h2>\n");
+        pairs_table(result, &mut html);
+    }
     html.push_str("<script>\n");
     html.push_str(SORT_SCRIPT);
     html.push_str("\n</script>\n</body></html>\n");

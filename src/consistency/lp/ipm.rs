@@ -814,6 +814,38 @@ struct SparseNormal {
     mem: MemBuffer,
 }
 
+/// The entries of the lower triangles of M (the pattern of AᵀDA + diag for `rows` over `nv`
+/// variables) and of its AMD-ordered Cholesky factor: what a sparse factorisation needs,
+/// whether or not [`SparseNormal::worth_it`] would take it. `None` when the symbolic
+/// factorisation fails.
+pub(crate) fn normal_fill(nv: usize, rows: &[[u32; 3]]) -> Option<(usize, usize)> {
+    let mut below: Vec<Vec<usize>> = (0..nv).map(|e| vec![e]).collect();
+    for &[a, b, c] in rows {
+        let (a, b, c) = (a as usize, b as usize, c as usize);
+        below[a].push(b);
+        below[a].push(c);
+        below[b].push(c);
+    }
+    let mut col_ptr = Vec::with_capacity(nv + 1);
+    let mut row_idx = Vec::new();
+    col_ptr.push(0);
+    for mut column in below {
+        column.sort_unstable();
+        column.dedup();
+        row_idx.extend(column);
+        col_ptr.push(row_idx.len());
+    }
+    let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
+    let symbolic = factorize_symbolic_cholesky(
+        pattern,
+        Side::Lower,
+        SymmetricOrdering::Amd,
+        Default::default(),
+    )
+    .ok()?;
+    Some((row_idx.len(), symbolic.len_val()))
+}
+
 impl SparseNormal {
     /// The sparse structure of `lp`'s M, when it has enough variables, is sparse itself and
     /// its factor fills in little enough ([`SPARSE_MIN_VARIABLES`], [`SPARSE_MAX_DENSITY`],
