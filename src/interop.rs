@@ -10,25 +10,42 @@ use std::path::Path;
 
 /// Reads a `points/` folder: one `NAME.csv` with header `x,y` per shape, sorted by name.
 ///
+/// The folder is read like a collection folder ([`crate::io::load_collection`]): hidden
+/// files and annotations (`NAME.labels.csv`, `NAME.landmarks.csv`, by their double suffix)
+/// are not shapes, so points can carry their annotations beside them (as a collection
+/// folder does); other files are ignored.
+///
 /// # Errors
 /// [`Error::Io`] when the folder or a file cannot be read, [`Error::Input`] for a malformed
-/// row, and [`Error::TooFewShapes`] below three shapes.
+/// row or a `.csv` whose name is not UTF-8, [`Error::DuplicateName`] for `a.csv` beside
+/// `a.CSV`, and [`Error::TooFewShapes`] below three shapes.
 pub fn read_points_folder(folder: &Path) -> Result<Vec<(String, Vec<Point2<f64>>)>> {
-    let mut files: Vec<_> = std::fs::read_dir(folder)
-        .map_err(|e| Error::io(folder, e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-        .collect();
-    files.sort();
+    let mut files: BTreeMap<String, std::path::PathBuf> = BTreeMap::new();
+    for entry in std::fs::read_dir(folder).map_err(|e| Error::io(folder, e))? {
+        let path = entry.map_err(|e| Error::io(folder, e))?.path();
+        if !path.is_file() {
+            continue;
+        }
+        let Some(name) = crate::io::points_file_name(&path)? else {
+            continue;
+        };
+        if let Some(first) = files.get(&name) {
+            let (first, second) = if *first < path {
+                (first.clone(), path)
+            } else {
+                (path, first.clone())
+            };
+            return Err(Error::DuplicateName {
+                name,
+                first,
+                second,
+            });
+        }
+        files.insert(name, path);
+    }
     let shapes = files
-        .iter()
-        .map(|path| {
-            let name = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            Ok((name, read_points(path)?))
-        })
+        .into_iter()
+        .map(|(name, path)| Ok((name, read_points(&path)?)))
         .collect::<Result<Vec<_>>>()?;
     if shapes.len() < 3 {
         return Err(Error::TooFewShapes {
@@ -69,7 +86,7 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
     }
 }
 
-/// `source,target,point,image` rows for every map, ordered by source, target and point.
+/// [`write_maps_csv`] into memory.
 #[cfg(test)]
 pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
     let mut bytes = Vec::new();
@@ -77,7 +94,11 @@ pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
     bytes
 }
 
-/// [`maps_csv`], streamed to `out` (a maps file of a large collection is gigabytes).
+/// Writes `source,target,point,image` rows for every map to `out`, ordered by source, target
+/// and point, streamed (a maps file of a large collection is gigabytes).
+///
+/// Written by the csv crate, so a shape name with a comma, a quote or a line break is quoted
+/// (and [`read_maps`] reads it back); other names are written as they are.
 ///
 /// # Errors
 /// Those of `out`.
@@ -86,16 +107,19 @@ pub fn write_maps_csv(
     names: &[String],
     out: &mut dyn Write,
 ) -> std::io::Result<()> {
-    out.write_all(b"source,target,point,image\n")?;
-    let mut line = String::new();
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(["source", "target", "point", "image"])?;
+    let (mut p_text, mut q_text) = (String::new(), String::new());
     for ((i, j), map) in maps.table().iter() {
-        line.clear();
         for (p, q) in map.image().iter().enumerate() {
-            let _ = writeln!(line, "{},{},{p},{q}", names[i], names[j]);
+            p_text.clear();
+            q_text.clear();
+            let _ = write!(p_text, "{p}");
+            let _ = write!(q_text, "{q}");
+            writer.write_record([names[i].as_str(), names[j].as_str(), &p_text, &q_text])?;
         }
-        out.write_all(line.as_bytes())?;
     }
-    Ok(())
+    writer.flush()
 }
 
 /// The `.npy` (format 1.0) header of a little-endian int32 array of `shape`, padded so the
@@ -120,8 +144,7 @@ fn npy_header(shape: &[usize]) -> Vec<u8> {
     bytes
 }
 
-/// NumPy `.npy` (format 1.0) of an `n × n × N` int32 array, `[source, target, point] = image`,
-/// the identity on the diagonal; `None` when shapes differ in point count or a map is missing.
+/// [`write_maps_npy`] into memory; `None` when there is no such array.
 #[cfg(test)]
 pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
     let mut bytes = Vec::new();
@@ -130,7 +153,9 @@ pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
         .then_some(bytes)
 }
 
-/// [`maps_npy`], streamed to `out`; false (and nothing written) when there is no such array.
+/// Writes the NumPy `.npy` (format 1.0) of an `n × n × N` int32 array to `out`, `[source,
+/// target, point] = image`, the identity on the diagonal, streamed; false (and nothing
+/// written) when shapes differ in point count or a map is missing.
 ///
 /// # Errors
 /// Those of `out`.
@@ -224,6 +249,51 @@ pub fn read_graph_npy(
     Ok(maps)
 }
 
+/// Checks that maps read from `path` can be improved: every map has its reverse, and the
+/// maps connect every shape to every other (directly or through others), which the
+/// consistency optimization needs to reroute maps along paths.
+///
+/// # Errors
+/// [`Error::Input`] naming `path` and the shapes (by `names`) of the first map without a
+/// reverse, or of a shape no map path reaches.
+pub fn check_improvable(maps: &MapCollection, names: &[String], path: &Path) -> Result<()> {
+    let n = maps.shape_count();
+    if let Some((i, j)) = maps.pairs().find(|&(i, j)| maps.get(j, i).is_none()) {
+        return Err(Error::input(
+            path,
+            format!(
+                "there is a map {} → {} but none {} → {}: the consistency optimization needs \
+                 both directions of every map",
+                names[i], names[j], names[j], names[i]
+            ),
+        ));
+    }
+    let mut reached = vec![false; n];
+    let mut stack = vec![0];
+    if n > 0 {
+        reached[0] = true;
+    }
+    while let Some(i) = stack.pop() {
+        for (j, seen) in reached.iter_mut().enumerate() {
+            if !*seen && maps.get(i, j).is_some() {
+                *seen = true;
+                stack.push(j);
+            }
+        }
+    }
+    if let Some(j) = reached.iter().position(|&r| !r) {
+        return Err(Error::input(
+            path,
+            format!(
+                "no path of maps leads from shape {} to shape {}: the maps must connect \
+                 every shape to every other, directly or through others",
+                names[0], names[j]
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The shape of a little-endian int32 or int64 `.npy` array in C order, and a reader of its
 /// k-th value.
 fn npy_array<'a>(bytes: &'a [u8], path: &Path) -> Result<(Vec<usize>, impl Fn(usize) -> i64 + 'a)> {
@@ -250,18 +320,32 @@ fn npy_array<'a>(bytes: &'a [u8], path: &Path) -> Result<(Vec<usize>, impl Fn(us
     if header.contains("'fortran_order': True") {
         return Err(bad("Fortran order is not supported; save with C order"));
     }
-    let shape: Vec<usize> = header
+    let dims = header
         .split("'shape':")
         .nth(1)
         .and_then(|s| s.split(['(', ')']).nth(1))
-        .map(|dims| {
-            dims.split(',')
-                .filter_map(|d| d.trim().parse().ok())
-                .collect()
-        })
         .ok_or_else(|| bad("no shape"))?;
+    // A tuple's dimensions, with the trailing comma Python writes for one: "3, 3, 256" or
+    // "3,". Anything else in it is an error, not a dimension to drop.
+    let mut parts: Vec<&str> = dims.split(',').map(str::trim).collect();
+    if parts.len() > 1 && parts.last() == Some(&"") {
+        parts.pop();
+    }
+    let shape: Vec<usize> = parts
+        .iter()
+        .map(|d| {
+            d.parse::<usize>().map_err(|_| {
+                bad(&format!(
+                    "the shape ({dims}) has a dimension {d:?} that is not a whole number"
+                ))
+            })
+        })
+        .collect::<Result<_>>()?;
     let data = &bytes[start + header_len..];
-    if data.len() != shape.iter().product::<usize>() * width {
+    let values = shape
+        .iter()
+        .try_fold(width, |size: usize, &d| size.checked_mul(d));
+    if values != Some(data.len()) {
         return Err(bad("data length does not match the shape"));
     }
     let value = move |k: usize| -> i64 {
@@ -329,7 +413,9 @@ fn parse_maps_csv(
         .enumerate()
         .map(|(i, n)| (n.as_str(), i))
         .collect();
-    let mut images: BTreeMap<(usize, usize), Vec<Option<u32>>> = BTreeMap::new();
+    // Each point's image, with the line that gave it, by (source, target).
+    type Images = BTreeMap<(usize, usize), Vec<Option<(u32, usize)>>>;
+    let mut images = Images::new();
     let mut reader = csv::Reader::from_reader(bytes);
     let headers = reader.headers().map_err(|e| csv_error(path, e))?.clone();
     if headers.iter().collect::<Vec<_>>() != ["source", "target", "point", "image"] {
@@ -368,11 +454,23 @@ fn parse_maps_csv(
         if i == j {
             continue;
         }
-        images.entry((i, j)).or_insert_with(|| vec![None; sizes[i]])[p] = Some(q as u32);
+        let slot = &mut images.entry((i, j)).or_insert_with(|| vec![None; sizes[i]])[p];
+        if let Some((first, earlier)) = *slot {
+            return Err(Error::input_at(
+                path,
+                line,
+                format!(
+                    "point {p} of map {} → {} already has the image {first} (line {earlier}); \
+                     a map gives each point one image",
+                    names[i], names[j]
+                ),
+            ));
+        }
+        *slot = Some((q as u32, line));
     }
     let mut maps = MapCollection::new(sizes.to_vec());
     for ((i, j), image) in images {
-        let image: Option<Vec<u32>> = image.into_iter().collect();
+        let image: Option<Vec<u32>> = image.into_iter().map(|q| q.map(|(q, _)| q)).collect();
         let image = image.ok_or_else(|| {
             Error::input(
                 path,

@@ -4,7 +4,7 @@
 //!
 //! # Two outlines
 //!
-//! [`align`] resamples two outlines, describes them by curvature (or a richer signal,
+//! [`align()`] resamples two outlines, describes them by curvature (or a richer signal,
 //! [`Features`]) and matches them by exact cyclic dynamic time warping:
 //!
 //! ```
@@ -95,7 +95,7 @@ pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
 pub use final_maps::FinalMaps;
-pub use interop::{read_maps, read_points_folder, write_maps_csv};
+pub use interop::{check_improvable, read_maps, read_points_folder, write_maps_csv};
 pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
 pub use map::ContourMap;
 pub use metric::Metric;
@@ -108,3 +108,8 @@ pub use pipeline::{
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
+
+/// The README's Rust example, compiled and run as a doctest so that it cannot go stale.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

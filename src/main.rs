@@ -5,11 +5,12 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::front_end::FrontEnd;
 use contourmaps::output::{write_compare, write_eval, write_lps, write_matching, SkippedShape};
-use contourmaps::render::{compare_chart, render_run, stack_svg, RenderOptions};
+use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg, RenderOptions};
 use contourmaps::{
-    evaluate, load_collection, read_maps, read_points_folder, run_on_maps, shapes_from_points,
-    write_maps_csv, write_run, AlignOptions, Collection, Features, FinalMaps, ImproveOptions,
-    LoadOptions, MapCollection, Method, Metric, Prepared, Progress, RunOptions, RunResult, Staging,
+    check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
+    shapes_from_points, write_maps_csv, write_run, AlignOptions, Collection, Features, FinalMaps,
+    ImproveOptions, LoadOptions, MapCollection, Method, Metric, Prepared, Progress, RunOptions,
+    RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -192,7 +193,8 @@ struct RunArgs {
     optimize: OptimizeArgs,
     #[command(flatten)]
     output: OutputArgs,
-    /// Worker threads (default: one per core). Results do not depend on it.
+    /// Worker threads (default: one per core; more than 4 per core is refused). Results do
+    /// not depend on it.
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -204,7 +206,7 @@ struct MapsArgs {
     /// Output folder.
     #[arg(long, default_value = "results")]
     out: PathBuf,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -230,7 +232,7 @@ struct ImproveArgs {
     optimize: OptimizeArgs,
     #[command(flatten)]
     output: OutputArgs,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -260,7 +262,7 @@ struct CompareArgs {
     out: PathBuf,
     #[command(flatten)]
     optimize: OptimizeArgs,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; more than 4 per core is refused).
     #[arg(long)]
     threads: Option<usize>,
 }
@@ -336,7 +338,7 @@ impl OptimizeArgs {
                     .with_solver(solver)
                     .with_generation(self.lp_generate),
             );
-        options.validate().map_err(cli_error)?;
+        options.validate()?;
         Ok(options)
     }
 }
@@ -367,7 +369,7 @@ impl InputArgs {
             .with_align(self.align_options())
             .with_neighbors(self.neighbors)
             .with_improve(improve);
-        options.validate().map_err(cli_error)?;
+        options.validate()?;
         Ok(options)
     }
 
@@ -377,7 +379,7 @@ impl InputArgs {
             .with_skip_bad(self.skip_bad)
             .with_invert(self.invert)
             .with_recursive(self.recursive);
-        let collection = load_collection(&self.dir, &load).map_err(cli_error)?;
+        let collection = load_collection(&self.dir, &load)?;
         let skipped = collection
             .skipped
             .iter()
@@ -393,42 +395,28 @@ impl InputArgs {
     }
 }
 
-/// The flag that sets a library option, for error messages in the user's words.
-fn flag(option: &str) -> &str {
-    match option {
-        "AlignOptions::points" => "--points",
-        "AlignOptions::smoothing" => "--smoothing",
-        "AlignOptions::step_penalty" => "--step-penalty",
-        "RunOptions::neighbors" => "--neighbors",
-        "ImproveOptions::consistency_threshold" => "--threshold",
-        "ImproveOptions::noise_tolerance" => "--noise-tolerance",
-        "ImproveOptions::stall_tolerance" => "--stall-tolerance",
-        "ImproveOptions::noise_floor" => "--noise-floor",
-        "ImproveOptions::method" => "--method",
-        "RenderOptions::pairs" => "--pair",
-        other => other,
-    }
-}
+/// The flags that set library options, for error messages in the user's words.
+const FLAGS: [(&str, &str); 12] = [
+    ("AlignOptions::points", "--points"),
+    ("AlignOptions::smoothing", "--smoothing"),
+    ("AlignOptions::step_penalty", "--step-penalty"),
+    ("RunOptions::neighbors", "--neighbors"),
+    ("ImproveOptions::consistency_threshold", "--threshold"),
+    ("ImproveOptions::noise_tolerance", "--noise-tolerance"),
+    ("ImproveOptions::stall_tolerance", "--stall-tolerance"),
+    ("ImproveOptions::noise_floor", "--noise-floor"),
+    ("ImproveOptions::method", "--method"),
+    ("RenderOptions::pairs", "--pair"),
+    ("LoadOptions::recursive", "--recursive"),
+    ("LoadOptions::invert", "--invert"),
+];
 
-/// A library error in the command line's words: options named by their flags, and the flag
-/// that would help where there is one.
-fn cli_error(error: contourmaps::Error) -> anyhow::Error {
-    match error {
-        contourmaps::Error::InvalidOption { option, reason } => {
-            anyhow::anyhow!("invalid {}: {reason}", flag(option))
-        }
-        contourmaps::Error::TooFewShapes {
-            folder,
-            found,
-            unread_subfolders,
-        } if unread_subfolders > 0 => anyhow::anyhow!(
-            "{}: found {}, need at least 3; it has {} that were not read: add --recursive to read them",
-            folder.display(),
-            count(found, "shape"),
-            count(unread_subfolders, "subfolder"),
-        ),
-        other => anyhow::Error::new(other),
-    }
+/// `text` with every library option it names replaced by its flag: errors in the user's
+/// words.
+fn in_flags(text: &str) -> String {
+    FLAGS.iter().fold(text.to_string(), |text, (option, flag)| {
+        text.replace(option, flag)
+    })
 }
 
 /// "1 round", "3 rounds".
@@ -492,7 +480,7 @@ fn check_lp_export(method: Method) -> Result<()> {
 
 /// A staging folder for `out`, which must not be or hold any of `inputs`.
 fn stage(out: &Path, inputs: &[&Path]) -> Result<Staging> {
-    Staging::new(out, inputs).map_err(cli_error)
+    Ok(Staging::new(out, inputs)?)
 }
 
 /// The files and folders `improve` and `eval` read.
@@ -503,8 +491,20 @@ fn inputs_of<'a>(points: &'a Path, maps: &'a Path, truth: Option<&'a Path>) -> V
         .collect()
 }
 
+/// The most worker threads `--threads` may ask for, per core: results do not depend on the
+/// count, and each thread costs its stack and a start; 100,000 threads took over a minute to
+/// start and stop.
+const MAX_THREADS_PER_CORE: usize = 4;
+
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(threads) = threads {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        anyhow::ensure!(
+            threads <= MAX_THREADS_PER_CORE * cores,
+            "--threads {threads}: at most {} on this machine ({MAX_THREADS_PER_CORE} per core, \
+             {cores} cores)",
+            MAX_THREADS_PER_CORE * cores
+        );
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(1))
             .build_global()
@@ -529,7 +529,7 @@ fn finish_run(
         let options = RenderOptions::default()
             .with_transfer(output.transfer)
             .with_pairs(output.pair.clone());
-        render_run(result, &options, &staging, &bars).map_err(cli_error)?;
+        render_run(result, &options, &staging, &bars)?;
     }
     let out = staging.target().to_path_buf();
     staging.commit()?;
@@ -574,20 +574,21 @@ fn run(args: &RunArgs) -> Result<()> {
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, skipped) = args.input.load()?;
-    let result = contourmaps::run(&collection, &options, &Bars::new()).map_err(cli_error)?;
+    let names: Vec<String> = collection.shapes.iter().map(|s| s.name.clone()).collect();
+    check_pair_names(&names, &args.output.pair)?;
+    let result = contourmaps::run(&collection, &options, &Bars::new())?;
     finish_run(&result, staging, &skipped, &args.output)
 }
 
 fn maps(args: &MapsArgs) -> Result<()> {
     let options = args.input.align_options();
-    options.validate().map_err(cli_error)?;
+    options.validate()?;
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, _) = args.input.load()?;
     let mut prepared = contourmaps::prepare(&collection, &options);
     let pairs = contourmaps::neighbor_pairs(&prepared.shapes, args.input.neighbors);
-    let matching = contourmaps::match_pairs(&mut prepared.shapes, &pairs, &options, &Bars::new())
-        .map_err(cli_error)?;
+    let matching = contourmaps::match_pairs(&mut prepared.shapes, &pairs, &options, &Bars::new())?;
     write_matching(&prepared.shapes, &matching, &staging)?;
     staging.commit()?;
     eprintln!(
@@ -625,7 +626,10 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let inputs = inputs_of(&args.points, &args.maps, args.truth.as_deref());
     let staging = stage(&args.out, &inputs)?;
     let (prepared, maps) = read_points_and_maps(&args.points, &args.maps, args.truth.as_deref())?;
-    let result = run_on_maps(prepared, maps, None, &options, &Bars::new()).map_err(cli_error)?;
+    let names: Vec<String> = prepared.shapes.iter().map(|s| s.name.clone()).collect();
+    check_pair_names(&names, &args.output.pair)?;
+    check_improvable(&maps, &names, &args.maps)?;
+    let result = run_on_maps(prepared, maps, None, &options, &Bars::new())?;
     finish_run(&result, staging, &[], &args.output)
 }
 
@@ -664,8 +668,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
     set_threads(args.threads)?;
     let staging = stage(&args.out, &[&args.input.dir])?;
     let (collection, _) = args.input.load()?;
-    let comparisons =
-        contourmaps::compare(&collection, &options, &Bars::new()).map_err(cli_error)?;
+    let comparisons = contourmaps::compare(&collection, &options, &Bars::new())?;
     write_compare(&comparisons, &staging)?;
     if let Some(chart) = compare_chart(&comparisons) {
         staging.write("compare.png", &chart.to_image(640, 480).to_png())?;
@@ -685,7 +688,7 @@ fn compose(args: &ComposeArgs) -> Result<()> {
         !args.pair.is_empty() || args.from.is_some(),
         "compose: name the maps with --pair A,B or --from A"
     );
-    let run = FinalMaps::open(&args.dir).map_err(cli_error)?;
+    let run = FinalMaps::open(&args.dir)?;
     let sizes: Vec<usize> = (0..run.names().len())
         .map(|i| run.stored().size(i))
         .collect();
@@ -698,11 +701,11 @@ fn compose(args: &ComposeArgs) -> Result<()> {
     for (a, b) in &args.pair {
         let (i, j) = (shape(a)?, shape(b)?);
         anyhow::ensure!(i != j, "compose --pair {a},{b}: a shape and itself");
-        maps.insert(i, j, run.map(i, j).map_err(cli_error)?)?;
+        maps.insert(i, j, run.map(i, j)?)?;
     }
     if let Some(a) = &args.from {
         let i = shape(a)?;
-        for (j, map) in run.maps_from(i).map_err(cli_error)? {
+        for (j, map) in run.maps_from(i)? {
             maps.insert(i, j, map)?;
         }
     }
@@ -736,7 +739,7 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", in_flags(&format!("{err:#}")));
             ExitCode::FAILURE
         }
     }

@@ -738,10 +738,10 @@ mod tests {
         let x = fiedler_vector(&adjacency);
         let along: Vec<f64> = perm.iter().map(|&s| x[s]).collect();
         let sign = along[0].signum();
-        for k in 0..n {
+        for (k, &value) in along.iter().enumerate() {
             let expected = (std::f64::consts::PI * (k as f64 + 0.5) / n as f64).cos();
             let scale = (2.0 / n as f64).sqrt();
-            assert!((sign * along[k] - scale * expected).abs() < 1e-6, "{k}");
+            assert!((sign * value - scale * expected).abs() < 1e-6, "{k}");
         }
     }
 

@@ -75,7 +75,7 @@ pub fn accuracy_sample(n: usize, count: usize) -> Vec<(usize, usize)> {
             .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
             .collect();
     }
-    let mut state = 0x5EED_0F_C0_27_00_u64 ^ n as u64;
+    let mut state = 0x5EED_0FC0_2700_u64 ^ n as u64;
     let mut next = move || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = state;
