@@ -6,6 +6,7 @@
 //!     [--neighbors 20] [--dense-up-to 100] [--noise-tolerance 3] [--export-lp DIR]
 //! cargo run --release --features highs --example scale -- --lp-solver highs --sizes 100
 //! cargo run --release --example scale -- --warped 10400 [--out DIR] [--neighbors 20]
+//!     [--no-repeat]
 //! ```
 //!
 //! `--sizes`: subsets of the MPEG-7 outlines of the repository (`data/mpeg7`), taken
@@ -23,8 +24,9 @@
 //! into `--out DIR`, default a temporary folder that is removed), it times one round of
 //! Algorithm 1 on the DTW maps stage by stage (cycle costs, the LP, the reroute searches, the
 //! compositions, usage.csv's counts) and measures the LP's sparse normal matrix and its
-//! Cholesky factor ([`normal_fill`]). Run one size per process: peak memory (VmHWM) is the
-//! process's.
+//! Cholesky factor ([`normal_fill`]). `--no-repeat` leaves out the two parts of that round
+//! that repeat the run's own work at length, the LP solve and usage.csv's counts (their
+//! columns say `–`). Run one size per process: peak memory (VmHWM) is the process's.
 //!
 //! `--export-lp DIR` also writes every round's LP as `DIR/nN-round-K.mps` (free MPS), solves
 //! each once more, timed on its own, and writes the optima and those seconds to
@@ -108,8 +110,9 @@ fn main() {
                         .with_lp(LpOptions::default().with_solver(solver)),
                 )
         };
+        let repeat = !args.iter().any(|a| a == "--no-repeat");
         for n in warped.split(',').map(|v| v.parse().expect("--warped N,M")) {
-            scale_warped(&all, n, &options(n), out.as_deref());
+            scale_warped(&all, n, &options(n), out.as_deref(), repeat);
         }
         return;
     }
@@ -254,8 +257,15 @@ fn folder_size(dir: &Path) -> (u64, usize) {
 }
 
 /// The whole run on [`warped_collection`]`(n)`, stage by stage, then one round of Algorithm 1
-/// on its DTW maps stage by stage; prints both as Markdown tables.
-fn scale_warped(all: &Collection, n: usize, options: &RunOptions, out: Option<&Path>) {
+/// on its DTW maps stage by stage (with the LP solve and usage.csv's counts when `repeat`);
+/// prints both as Markdown tables.
+fn scale_warped(
+    all: &Collection,
+    n: usize,
+    options: &RunOptions,
+    out: Option<&Path>,
+    repeat: bool,
+) {
     let clock = Instant::now();
     let start = Instant::now();
     let collection = warped_collection(all, n);
@@ -321,8 +331,12 @@ fn scale_warped(all: &Collection, n: usize, options: &RunOptions, out: Option<&P
     let triangles = triangle_costs(maps, &result.metrics);
     let triangles_s = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let lp = solve_problem2(n, &triangles, &options.improve.lp).expect("the LP solves");
-    let lp_s = start.elapsed().as_secs_f64();
+    let lp = if repeat {
+        solve_problem2(n, &triangles, &options.improve.lp).expect("the LP solves")
+    } else {
+        result.improvement.iterations[0].lp.clone()
+    };
+    let lp_s = repeat.then(|| format!("{:.1}", start.elapsed().as_secs_f64()));
     let fill = normal_fill(&triangles).expect("symbolic factorisation");
     let weights: PairTable<f64> = maps.table().map(|(i, j), _| lp.cost(i, j));
     let largest = weights.values().copied().fold(0.0, f64::max);
@@ -361,9 +375,11 @@ fn scale_warped(all: &Collection, n: usize, options: &RunOptions, out: Option<&P
     let compose_s = start.elapsed().as_secs_f64();
     assert!(composed > 0 || rerouted.is_empty());
     let start = Instant::now();
-    let usage = result.improvement.usage();
-    let usage_s = start.elapsed().as_secs_f64();
-    assert_eq!(usage.len(), result.improvement.maps.len());
+    let usage_s = repeat.then(|| {
+        let usage = result.improvement.usage();
+        assert_eq!(usage.len(), result.improvement.maps.len());
+        format!("{:.1}", start.elapsed().as_secs_f64())
+    });
     println!();
     println!(
         "| n | triangles | C_γ s | LP s | LP variables | M entries | factor entries (f64 MB) | fill of dense | rerouted maps | mean hops | searches s | compose s | usage.csv s |"
@@ -371,13 +387,15 @@ fn scale_warped(all: &Collection, n: usize, options: &RunOptions, out: Option<&P
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let dense = fill.variables as f64 * (fill.variables as f64 + 1.0) / 2.0;
     println!(
-        "| {n} | {} | {triangles_s:.2} | {lp_s:.1} | {} | {} | {} ({:.0}) | {:.2}% | {} | {hops:.2} | {paths_s:.2} | {compose_s:.2} | {usage_s:.1} |",
+        "| {n} | {} | {triangles_s:.2} | {} | {} | {} | {} ({:.0}) | {:.2}% | {} | {hops:.2} | {paths_s:.2} | {compose_s:.2} | {} |",
         triangles.len(),
+        lp_s.as_deref().unwrap_or("–"),
         fill.variables,
         fill.matrix_entries,
         fill.factor_entries,
         fill.factor_entries as f64 * 8.0 / 1e6,
         100.0 * fill.factor_entries as f64 / dense.max(1.0),
         rerouted.len(),
+        usage_s.as_deref().unwrap_or("–"),
     );
 }
