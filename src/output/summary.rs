@@ -44,6 +44,9 @@ struct Summary<'a> {
     /// under (`ImproveOptions::path_tolerance` × the largest edge cost of `graph_costs.csv`).
     #[serde(skip_serializing_if = "Option::is_none")]
     path_tolerance: Option<f64>,
+    /// Under `--refine elastic`, the unordered pairs whose maps are the refined ones.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refined_pairs: Option<usize>,
     consistency: Before<f64>,
     label_error: Option<Before<Stats>>,
     landmark_error: Option<Before<Stats>>,
@@ -94,6 +97,10 @@ pub(super) fn write_summary(
             AccuracyPairs::Sampled(k) => serde_json::json!({ "sampled": k }),
         },
         path_tolerance: improvement.completion.as_ref().map(|t| t.tolerance()),
+        refined_pairs: result
+            .refined
+            .as_ref()
+            .map(|r| r.values().filter(|&&r| r).count() / 2),
         consistency: Before {
             initial: improvement.iterations[0].consistency,
             last: improvement.iterations.last().expect("one row").consistency,
@@ -105,6 +112,7 @@ pub(super) fn write_summary(
             "features": align.features.name(),
             "step_penalty": align.step_penalty,
             "reflections": align.reflections,
+            "refine": align.refine.name(),
             "neighbors": result.options.neighbors,
             "max_iterations": improve.max_iterations,
             "consistency_threshold": improve.consistency_threshold,
