@@ -78,6 +78,7 @@ mod interop;
 pub mod io;
 mod map;
 mod metric;
+mod morphometrics;
 mod neighbors;
 pub mod output;
 mod pairs;
@@ -87,6 +88,7 @@ mod progress;
 pub mod render;
 mod resample;
 mod structure;
+mod trust;
 
 pub use align::{align, AlignOptions, PairAlignment};
 pub use collection::MapCollection;
@@ -101,9 +103,18 @@ pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
 pub use final_maps::FinalMaps;
 pub use interop::{check_improvable, read_maps, read_points_folder, write_maps_csv};
-pub use io::{load_collection, read_outline, Collection, InputShape, LoadOptions};
+pub use io::{
+    load_collection, parse_tps, read_outline, read_tps, write_tps, Collection, InputShape,
+    LoadOptions, TpsSpecimen,
+};
 pub use map::ContourMap;
 pub use metric::Metric;
+pub use morphometrics::{
+    circular_median, procrustes, propagate_labels, propagate_landmarks, semilandmarks,
+    Corresponded, Morphometrics, MorphometricsOptions, Pca, Procrustes, Reference,
+    TransferredLabels, TransferredLandmark, GPA_MAX_ITERATIONS, GPA_TOLERANCE, MEDOID_JUDGES,
+    PCA_MAX_COMPONENTS,
+};
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;
 pub use pipeline::{
@@ -113,6 +124,10 @@ pub use pipeline::{
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
+pub use trust::{
+    assess_trust, settling_landmark, Flag, SecondSolution, ShapeTrust, Trust, TrustOptions,
+    CONGRUENT_EXCESS,
+};
 
 /// The README's Rust example, compiled and run as a doctest so that it cannot go stale.
 #[cfg(doctest)]

@@ -9,8 +9,8 @@ use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg
 use contourmaps::{
     check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
     shapes_from_points, write_maps_csv, write_run, AlignOptions, Collection, Features, FinalMaps,
-    ImproveOptions, LoadOptions, MapCollection, Method, Metric, Prepared, Progress, Refine,
-    RunOptions, RunResult, Staging,
+    ImproveOptions, LoadOptions, MapCollection, Method, Metric, MorphometricsOptions, Prepared,
+    Progress, Refine, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -92,6 +92,11 @@ struct InputArgs {
     /// perimeter / 2π), so warps that stall on one point cost more; 0 is the paper's plain DTW.
     #[arg(long, default_value_t = AlignOptions::default().step_penalty)]
     step_penalty: f64,
+    /// Landmarks (of NAME.landmarks.csv) that are fixed correspondences: between two shapes
+    /// that share some, the maps send each onto its counterpart exactly. The landmark error
+    /// is then measured on the other landmarks.
+    #[arg(long, value_name = "NAME[,NAME...]", value_delimiter = ',')]
+    anchors: Vec<String>,
     /// Match each shape only with its K nearest neighbours (by a Fourier descriptor of its
     /// outline) and optimize that sparse map graph; every other pair gets the composition
     /// along its shortest path. For collections of hundreds of shapes or more.
@@ -160,6 +165,11 @@ struct OptimizeArgs {
     /// Algorithm 1, which reroutes every map along its shortest path).
     #[arg(long, default_value_t = 3.0, value_name = "POINTS")]
     noise_tolerance: f64,
+    /// Also keep a map whose LP cost is within this fraction of the perimeter, at any point
+    /// count (0, the default: the tolerance in points alone; with --noise-tolerance 0 it gives
+    /// the paper's Algorithm 1).
+    #[arg(long, default_value_t = 0.0, value_name = "FRACTION")]
+    noise_resolution: f64,
     /// Stop when a round lowers the mean 3-cycle cost by less than this fraction (0: never).
     #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
     stall_tolerance: f64,
@@ -182,7 +192,8 @@ struct OutputArgs {
     /// Skip the pictures (plots/, transfer/, report.html).
     #[arg(long)]
     no_render: bool,
-    /// How many label-transfer pictures to draw (the pairs whose error changed most).
+    /// How many label-transfer pictures to draw (the pairs whose error changed most), plus one
+    /// onto each shape to check; 0 draws only the --pair ones.
     #[arg(long, default_value_t = 12)]
     transfer: usize,
     /// Also draw the label transfer from shape A to shape B (repeatable), e.g. `--pair a,b`.
@@ -199,6 +210,31 @@ struct OutputArgs {
     /// estimated from a fixed random sample of pairs.
     #[arg(long)]
     all_pairs: bool,
+    /// The shape whose point order corresponded/ and semilandmarks.tps use (default: the
+    /// medoid under the final maps).
+    #[arg(long, value_name = "NAME")]
+    reference: Option<String>,
+    /// Semilandmarks per shape in semilandmarks.tps, after the anchors: evenly spaced along the
+    /// reference's outline, carried to each shape by its final map (at most --points).
+    #[arg(long, value_name = "K", default_value_t = MorphometricsOptions::default().tps_points)]
+    tps_points: usize,
+}
+
+impl OutputArgs {
+    fn morphometrics(&self) -> MorphometricsOptions {
+        MorphometricsOptions::default()
+            .with_reference(self.reference.clone())
+            .with_tps_points(self.tps_points)
+    }
+
+    /// `options` with every pair's final map kept under --all-pairs.
+    fn limits(&self, options: RunOptions) -> RunOptions {
+        if self.all_pairs {
+            options.with_complete_limit(usize::MAX)
+        } else {
+            options
+        }
+    }
 }
 
 #[derive(Args)]
@@ -354,6 +390,7 @@ impl OptimizeArgs {
             .with_max_iterations(self.max_iter)
             .with_consistency_threshold(self.threshold)
             .with_noise_tolerance(self.noise_tolerance)
+            .with_noise_resolution(self.noise_resolution)
             .with_stall_tolerance(self.stall_tolerance)
             .with_lp(
                 LpOptions::default()
@@ -365,17 +402,6 @@ impl OptimizeArgs {
     }
 }
 
-impl OutputArgs {
-    /// `options` with every pair's final map kept under --all-pairs.
-    fn limits(&self, options: RunOptions) -> RunOptions {
-        if self.all_pairs {
-            options.with_complete_limit(usize::MAX)
-        } else {
-            options
-        }
-    }
-}
-
 impl InputArgs {
     fn align_options(&self) -> AlignOptions {
         AlignOptions::default()
@@ -384,6 +410,7 @@ impl InputArgs {
             .with_reflections(self.reflections)
             .with_features(self.features.features())
             .with_step_penalty(self.step_penalty)
+            .with_anchors(self.anchors.clone())
             .with_refine(self.refine.refine())
     }
 
@@ -419,19 +446,24 @@ impl InputArgs {
 }
 
 /// The flags that set library options, for error messages in the user's words.
-const FLAGS: [(&str, &str); 12] = [
+const FLAGS: [(&str, &str); 17] = [
     ("AlignOptions::points", "--points"),
     ("AlignOptions::smoothing", "--smoothing"),
     ("AlignOptions::step_penalty", "--step-penalty"),
+    ("AlignOptions::anchors", "--anchors"),
+    ("AlignOptions::refine", "--refine"),
     ("RunOptions::neighbors", "--neighbors"),
     ("ImproveOptions::consistency_threshold", "--threshold"),
     ("ImproveOptions::noise_tolerance", "--noise-tolerance"),
+    ("ImproveOptions::noise_resolution", "--noise-resolution"),
     ("ImproveOptions::stall_tolerance", "--stall-tolerance"),
     ("ImproveOptions::noise_floor", "--noise-floor"),
     ("ImproveOptions::method", "--method"),
     ("RenderOptions::pairs", "--pair"),
     ("LoadOptions::recursive", "--recursive"),
     ("LoadOptions::invert", "--invert"),
+    ("MorphometricsOptions::reference", "--reference"),
+    ("MorphometricsOptions::tps_points", "--tps-points"),
 ];
 
 /// `text` with every library option it names replaced by its flag: errors in the user's
@@ -556,21 +588,60 @@ fn finish_run(
     }
     let out = staging.target().to_path_buf();
     staging.commit()?;
+    if let Some(warning) = result.trust.warning() {
+        eprintln!("warning: {warning}");
+    }
     let rows = &result.improvement.iterations;
     let features = result.front_end.as_ref().map_or(String::new(), |f| {
         format!("features {}, ", front_end_text(f))
     });
     eprintln!(
-        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}; wrote {}",
+        "{}, {features}{} ({}, {}), consistency {:.4} → {:.4}{}, {} to check; wrote {}",
         count(result.shapes.len(), "shape"),
         result.options.improve.method.name(),
         result.improvement.stop.as_str(),
         count(rows.len() - 1, "round"),
         rows[0].consistency,
         rows.last().expect("one row").consistency,
+        anchors_text(result),
+        count(result.trust.flagged_count(), "shape"),
         out.display()
     );
     Ok(())
+}
+
+/// With anchors, what the landmark error is measured on: ", anchors nose: landmark error on
+/// the 5 other landmarks 0.0761 → 0.0035"; empty without.
+fn anchors_text(result: &RunResult) -> String {
+    let anchors = &result.options.align.anchors;
+    if anchors.is_empty() {
+        return String::new();
+    }
+    let mut others: Vec<&String> = result
+        .shapes
+        .iter()
+        .flat_map(|s| s.truth.landmarks.keys())
+        .filter(|name| !anchors.contains(name))
+        .collect();
+    others.sort();
+    others.dedup();
+    let mean = |k: usize| {
+        let values: Vec<f64> = result.accuracy[k]
+            .values()
+            .filter_map(|a| a.landmark)
+            .collect();
+        (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+    };
+    let error = match (mean(0), mean(result.accuracy.len() - 1)) {
+        (Some(a), Some(b)) => format!(" {a:.4} → {b:.4}"),
+        _ => " (none)".to_string(),
+    };
+    format!(
+        ", anchors {}: landmark error on the {} other landmark{}{error}",
+        anchors.join(","),
+        others.len(),
+        if others.len() == 1 { "" } else { "s" },
+    )
 }
 
 /// "multiscale (auto: warp residual curvature 0.021, multiscale 0.013, turning 0.015)", or the
@@ -585,12 +656,24 @@ fn front_end_text(front_end: &FrontEnd) -> String {
         .iter()
         .map(|c| format!("{} {:.3}", c.features.name(), c.residual))
         .collect();
-    format!("{name} (auto: warp residual {})", scores.join(", "))
+    let twins = if front_end.self_ambiguous >= contourmaps::front_end::SELF_AMBIGUOUS_SHARE {
+        format!(
+            "; kept curvature: {:.0}% of the shapes are their own near twins",
+            100.0 * front_end.self_ambiguous
+        )
+    } else {
+        String::new()
+    };
+    format!("{name} (auto: warp residual {}{twins})", scores.join(", "))
 }
 
 fn run(args: &RunArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
-    let options = args.output.limits(args.input.run_options(improve)?);
+    let options = args
+        .output
+        .limits(args.input.run_options(improve)?)
+        .with_morphometrics(args.output.morphometrics());
+    options.validate()?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }
@@ -641,7 +724,9 @@ fn improve(args: &ImproveArgs) -> Result<()> {
     let improve = args.optimize.improve_options(args.method.method())?;
     let options = args
         .output
-        .limits(RunOptions::default().with_improve(improve));
+        .limits(RunOptions::default().with_improve(improve))
+        .with_morphometrics(args.output.morphometrics());
+    options.validate()?;
     if args.output.export_lp {
         check_lp_export(options.improve.method)?;
     }

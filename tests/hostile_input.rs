@@ -259,11 +259,21 @@ fn long_edges_that_the_union_would_cut_into_pieces_are_refused() {
 
 #[test]
 fn a_comb_silhouette_is_refused_by_its_outline_length() {
-    // 1500 × 1500, one-pixel teeth under a solid back: 2.25 million boundary vertices (a
-    // 5000 × 5000 comb, 32 KB as PNG, took 124 s and 2.2 GB in the tracer's hash map).
-    let image = image::GrayImage::from_fn(1500, 1500, |x, y| {
-        image::Luma([if y < 2 || x % 2 == 0 { 0 } else { 255 }])
-    });
+    // 1500 × 1500, one-pixel teeth under a solid back: 2.24 million boundary vertices (a
+    // 5000 × 5000 comb, 32 KB as PNG, took 124 s and 2.2 GB in the tracer's hash map). A
+    // one-pixel light margin keeps it off the image border (a region along most of the border
+    // is refused as the ground before it is traced).
+    let comb = |w: u32, h: u32| {
+        image::GrayImage::from_fn(w, h, move |x, y| {
+            let inside = (1..w - 1).contains(&x) && (1..h - 1).contains(&y);
+            image::Luma([if inside && (y < 3 || x % 2 == 0) {
+                0
+            } else {
+                255
+            }])
+        })
+    };
+    let image = comb(1500, 1500);
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
@@ -276,9 +286,7 @@ fn a_comb_silhouette_is_refused_by_its_outline_length() {
          tracer's budget); scale the image down or simplify the shape"
     );
     // A comb of 100 teeth traces: each tooth's two sides, the back and the bottoms.
-    let image = image::GrayImage::from_fn(200, 300, |x, y| {
-        image::Luma([if y < 2 || x % 2 == 0 { 0 } else { 255 }])
-    });
+    let image = comb(200, 300);
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)

@@ -44,6 +44,21 @@ pub struct ImproveOptions {
     ///
     /// Default value: 3.
     pub noise_tolerance: f64,
+    /// A floor on the noise tolerance in perimeter units: a map whose LP cost is within this
+    /// fraction of the perimeter also keeps its place, however many points there are; the
+    /// tolerance is the larger of the two. [`ImproveOptions::noise_tolerance`] is in points,
+    /// which get finer as their number grows, while the front end's resolution is a fixed
+    /// fraction of the perimeter ([`crate::AlignOptions::smoothing`]); a floor keeps finer
+    /// samplings from rerouting right maps that coarser ones keep. Off by default: on every
+    /// family with truth measured at 64–512 points (docs/quality.md, collections left worse
+    /// than their input) no floor turned a collection that ended worse than its DTW maps into
+    /// one that did not, and each floor cost the planforms at the point counts where it acts:
+    /// 0.02 (5 points at 256) took `data/airplanes` from 0.0035 to 0.0043 at 256 points, 3/256
+    /// (3 points at 256, acting only above 256) from 0.0026 to 0.0033 at 512. 0 leaves the
+    /// tolerance in points alone.
+    ///
+    /// Default value: 0 (off).
+    pub noise_resolution: f64,
     /// Stop once a round lowers the consistency by less than this fraction of it: rerouting
     /// has stalled, and further rounds only trade a few maps back and forth (on 100 MPEG-7
     /// outlines, rounds 5 to 10 replaced 100–300 maps each and moved the consistency by 0.03%).
@@ -80,6 +95,7 @@ impl Default for ImproveOptions {
             max_iterations: 10,
             consistency_threshold: 1e-3,
             noise_tolerance: 3.0,
+            noise_resolution: 0.0,
             stall_tolerance: 1e-3,
             path_tolerance: 1e-9,
             lp: LpOptions::default(),
@@ -108,6 +124,12 @@ impl ImproveOptions {
         self
     }
 
+    /// Sets [`ImproveOptions::noise_resolution`] (a fraction of the perimeter; 0: off).
+    pub fn with_noise_resolution(mut self, value: f64) -> Self {
+        self.noise_resolution = value;
+        self
+    }
+
     /// Sets [`ImproveOptions::stall_tolerance`].
     pub fn with_stall_tolerance(mut self, value: f64) -> Self {
         self.stall_tolerance = value;
@@ -130,7 +152,7 @@ impl ImproveOptions {
     ///
     /// # Errors
     /// [`Error::InvalidOption`] for a consistency threshold, noise tolerance or path tolerance
-    /// that is negative or not finite, a stall tolerance outside [0, 1), or a noise floor
+    /// that is negative or not finite, a noise resolution outside [0, 0.5), a stall tolerance outside [0, 1), or a noise floor
     /// outside [0, 1).
     pub fn validate(&self) -> Result<()> {
         let invalid = |option, reason: String| Err(Error::InvalidOption { option, reason });
@@ -145,6 +167,15 @@ impl ImproveOptions {
             return invalid(
                 "ImproveOptions::noise_tolerance",
                 format!("{} is not a number of points ≥ 0", self.noise_tolerance),
+            );
+        }
+        if !(at_least_zero(self.noise_resolution) && self.noise_resolution < 0.5) {
+            return invalid(
+                "ImproveOptions::noise_resolution",
+                format!(
+                    "{} is not a fraction of the perimeter in [0, 0.5)",
+                    self.noise_resolution
+                ),
             );
         }
         if !at_least_zero(self.path_tolerance) {
@@ -649,7 +680,7 @@ fn algorithm1(
     progress: &dyn Progress,
 ) -> Result<Improvement> {
     let n = maps.shape_count();
-    let noise = options.noise_tolerance * point_spacing(maps);
+    let noise = (options.noise_tolerance * point_spacing(maps)).max(options.noise_resolution);
     let keep = (noise > 0.0).then_some(noise);
     let mut current = maps.clone();
     let mut iterations = Vec::new();

@@ -18,10 +18,12 @@
 //! middle of the run of points it is matched with, so m_AB and m_BA describe the same
 //! alignment seen from both sides.
 
+mod anchored;
 mod brute;
 mod cdtw;
 mod pairs;
 
+pub use anchored::{align_anchored, align_pairs_anchored, AnchorOrder, AnchoredAlignment};
 pub use brute::align_cyclic_brute_force;
 use cdtw::fill_run;
 pub use cdtw::CyclicDtw;
@@ -144,6 +146,16 @@ impl CyclicDtw {
         let shift = self.best_rotation(a, b).0;
         let penalty = self.penalty();
         alignment_for(a, b, shift, penalty, self.linear_table())
+    }
+
+    /// The alignment of `a` with rotation `shift` of `b` (taken modulo M), whatever its cost:
+    /// a second solution of [`CyclicDtw::rotation_costs`] traced as a path.
+    ///
+    /// # Complexity
+    /// One linear DTW, O(N · M).
+    pub fn align_at<S: Sample>(&mut self, a: &[S], b: &[S], shift: usize) -> Alignment {
+        let penalty = self.penalty();
+        alignment_for(a, b, shift % b.len().max(1), penalty, self.linear_table())
     }
 }
 
