@@ -264,6 +264,12 @@ fn airplanes_with_eight_neighbours_end_to_end() {
     // same as the materialised run's.
     assert_eq!(lazy.accuracy_pairs, AccuracyPairs::All);
     assert_eq!(lazy.final_accuracy(), last);
+    // The morphometrics compose the pairs outside the graph from one tree per source and
+    // thread: the same medoid, configurations and Procrustes fit as from every pair's map.
+    assert_eq!(
+        lazy.morphometrics().unwrap(),
+        result.morphometrics().unwrap()
+    );
     assert_eq!(result.accuracy_pairs, AccuracyPairs::All);
     // Written, the graph's maps and costs give back every pair's final map.
     let lazy_out = out.path().join("lazy");

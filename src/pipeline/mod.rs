@@ -6,6 +6,7 @@ mod shapes;
 pub use matching::{match_pairs, neighbor_pairs, Matching};
 pub use shapes::{prepare, shapes_from_points, Prepared, PreparedShape};
 
+use crate::consistency::paths::Tree;
 use crate::consistency::{improve, ImproveOptions, Improvement, Method};
 use crate::eval::{evaluate, Accuracy, Truth};
 use crate::front_end::FrontEnd;
@@ -324,7 +325,27 @@ impl RunResult {
             return Ok(done);
         }
         let reference = self.options.reference(&self.shapes)?;
-        let map = |i: usize, j: usize| self.final_map(i, j);
+        // The medoid asks for the maps of one source at a time on each thread (its judges),
+        // and the configurations for the maps of one source: for pairs outside a sparse
+        // graph, each thread keeps the shortest-path tree of its last source, so there is one
+        // search per source and thread instead of one per pair.
+        let slots: Vec<Mutex<Option<Tree>>> = (0..rayon::current_num_threads() + 1)
+            .map(|_| Mutex::new(None))
+            .collect();
+        let map = |i: usize, j: usize| -> Result<Cow<'_, ContourMap>> {
+            let trees = match (self.final_maps().get(i, j), &self.improvement.completion) {
+                (Some(map), _) => return Ok(Cow::Borrowed(map)),
+                (None, Some(trees)) => trees,
+                (None, None) => return self.final_map(i, j),
+            };
+            let slot = &slots[rayon::current_thread_index().map_or(0, |t| t + 1)];
+            let mut last = slot.lock().unwrap_or_else(|e| e.into_inner());
+            if last.as_ref().is_none_or(|t| t.source() != i) {
+                *last = Some(trees.tree(i));
+            }
+            let tree = last.as_ref().expect("just kept");
+            tree.compose(&self.improvement.maps, j).map(Cow::Owned)
+        };
         let corresponded = Corresponded::from_final_maps(&self.points(), reference, &map)?;
         let procrustes = corresponded.procrustes();
         let _ = self.morphometrics.set(Morphometrics {
