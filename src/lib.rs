@@ -72,6 +72,7 @@ mod elastic;
 mod error;
 mod eval;
 pub mod features;
+mod final_maps;
 pub mod front_end;
 mod interop;
 pub mod io;
@@ -100,7 +101,8 @@ pub use elastic::{
 pub use error::{Error, Result};
 pub use eval::{evaluate, Accuracy, Stats, Truth};
 pub use features::Features;
-pub use interop::{check_improvable, read_maps, read_points_folder};
+pub use final_maps::FinalMaps;
+pub use interop::{check_improvable, read_maps, read_points_folder, write_maps_csv};
 pub use io::{
     load_collection, parse_tps, read_outline, read_tps, write_tps, Collection, InputShape,
     LoadOptions, TpsSpecimen,
@@ -116,9 +118,9 @@ pub use morphometrics::{
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;
 pub use pipeline::{
-    compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps, shapes_from_points,
-    Comparison, Matching, Prepared, PreparedShape, RunOptions, RunResult, Timings,
-    DEFAULT_COMPLETE_LIMIT,
+    accuracy_sample, compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps,
+    shapes_from_points, AccuracyPairs, Comparison, Matching, Prepared, PreparedShape, RunOptions,
+    RunResult, Timings, ACCURACY_SAMPLE, DEFAULT_COMPLETE_LIMIT,
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};

@@ -6,6 +6,7 @@ mod shapes;
 pub use matching::{match_pairs, neighbor_pairs, Matching};
 pub use shapes::{prepare, shapes_from_points, Prepared, PreparedShape};
 
+use crate::consistency::paths::Tree;
 use crate::consistency::{improve, ImproveOptions, Improvement, Method};
 use crate::eval::{evaluate, Accuracy, Truth};
 use crate::front_end::FrontEnd;
@@ -61,6 +62,52 @@ pub struct RunOptions {
 /// The default [`RunOptions::complete_limit`]: 2²⁷ point images (512 MiB), e.g. 700 shapes
 /// of 256 points.
 pub const DEFAULT_COMPLETE_LIMIT: usize = 1 << 27;
+
+/// How many ordered pairs the accuracy of a sparse graph's final maps is estimated from when
+/// they are not all materialised ([`RunOptions::complete_limit`]): a fixed random sample
+/// ([`accuracy_sample`]). Its standard error on a mean label error is at most 0.5/√10,000 =
+/// 0.005.
+pub const ACCURACY_SAMPLE: usize = 10_000;
+
+/// Which final maps the last accuracy table of a run covers ([`RunResult::final_accuracy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccuracyPairs {
+    /// Every ordered pair's final map.
+    All,
+    /// A fixed random sample of this many ordered pairs ([`accuracy_sample`]).
+    Sampled(usize),
+}
+
+/// `count` distinct ordered pairs of distinct shapes among `n`, drawn uniformly at random
+/// from a fixed seed (splitmix64), in row-major order: the same pairs on every run of the same
+/// number of shapes. All pairs when `count` ≥ n(n − 1).
+///
+/// # Complexity
+/// O(count log count).
+pub fn accuracy_sample(n: usize, count: usize) -> Vec<(usize, usize)> {
+    let total = n.saturating_mul(n.saturating_sub(1));
+    if count >= total {
+        return (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .collect();
+    }
+    let mut state = 0x5EED_0FC0_2700_u64 ^ n as u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut chosen = std::collections::BTreeSet::new();
+    while chosen.len() < count {
+        // A pair index in [0, n(n − 1)): source, then the target among the other n − 1.
+        let k = (next() % total as u64) as usize;
+        let (i, t) = (k / (n - 1), k % (n - 1));
+        chosen.insert((i, if t >= i { t + 1 } else { t }));
+    }
+    chosen.into_iter().collect()
+}
 
 impl Default for RunOptions {
     fn default() -> Self {
@@ -158,8 +205,11 @@ pub struct Timings {
     /// The matching stage: pairwise cyclic DTW, the front-end choice and any
     /// [`crate::AlignOptions::refine`].
     pub dtw: f64,
-    /// Algorithm 1.
+    /// Algorithm 1, and for a sparse graph within [`RunOptions::complete_limit`] the
+    /// completion of every pair.
     pub optimize: f64,
+    /// The seriation of `order.csv` ([`RunResult::order`]).
+    pub order: f64,
     /// Accuracy evaluation.
     pub evaluate: f64,
 }
@@ -189,9 +239,16 @@ pub struct RunResult {
     /// ([`Improvement::complete_maps`]) when it fits [`RunOptions::complete_limit`].
     pub completed: Option<MapCollection>,
     /// Accuracy of every map of every iterate, `accuracy[k]` for Mᵏ (the last: of every
-    /// final map, also the completed ones of a sparse graph). Landmark errors leave out the
-    /// anchors ([`AlignOptions::anchors`]): the maps were given those.
+    /// final map of [`RunResult::final_maps`], also the completed ones of a sparse graph
+    /// within [`RunOptions::complete_limit`]). Landmark errors leave out the anchors
+    /// ([`AlignOptions::anchors`]): the maps were given those.
     pub accuracy: Vec<PairTable<Accuracy>>,
+    /// For a sparse graph whose final maps were not all materialised, and that has truth: the
+    /// accuracy of the final maps of a fixed random sample of [`ACCURACY_SAMPLE`] ordered
+    /// pairs (all of them when there are no more), composed for it ([`accuracy_sample`]).
+    pub sampled_accuracy: Option<PairTable<Accuracy>>,
+    /// Which pairs the final accuracy (`summary.json`'s) is over: all, or the sample.
+    pub accuracy_pairs: AccuracyPairs,
     /// The shapes seriated by how much their original maps distort them (`order.csv`: spectral
     /// seriation of the maps' curvature misfit and Procrustes distance): a morph's frames in order, up to reversal.
     pub order: Vec<usize>,
@@ -214,6 +271,14 @@ impl RunResult {
     /// not fit [`RunOptions::complete_limit`] (then see [`Improvement::final_map`]).
     pub fn final_maps(&self) -> &MapCollection {
         self.completed.as_ref().unwrap_or(&self.improvement.maps)
+    }
+
+    /// The accuracy of the final maps that `summary.json` reports: every pair's, or, past
+    /// [`RunOptions::complete_limit`], the sample's ([`RunResult::accuracy_pairs`]).
+    pub fn final_accuracy(&self) -> &PairTable<Accuracy> {
+        self.sampled_accuracy
+            .as_ref()
+            .unwrap_or_else(|| self.accuracy.last().expect("at least M⁰ is evaluated"))
     }
 
     /// True when any shape has labels or landmarks.
@@ -260,7 +325,27 @@ impl RunResult {
             return Ok(done);
         }
         let reference = self.options.reference(&self.shapes)?;
-        let map = |i: usize, j: usize| self.final_map(i, j);
+        // The medoid asks for the maps of one source at a time on each thread (its judges),
+        // and the configurations for the maps of one source: for pairs outside a sparse
+        // graph, each thread keeps the shortest-path tree of its last source, so there is one
+        // search per source and thread instead of one per pair.
+        let slots: Vec<Mutex<Option<Tree>>> = (0..rayon::current_num_threads() + 1)
+            .map(|_| Mutex::new(None))
+            .collect();
+        let map = |i: usize, j: usize| -> Result<Cow<'_, ContourMap>> {
+            let trees = match (self.final_maps().get(i, j), &self.improvement.completion) {
+                (Some(map), _) => return Ok(Cow::Borrowed(map)),
+                (None, Some(trees)) => trees,
+                (None, None) => return self.final_map(i, j),
+            };
+            let slot = &slots[rayon::current_thread_index().map_or(0, |t| t + 1)];
+            let mut last = slot.lock().unwrap_or_else(|e| e.into_inner());
+            if last.as_ref().is_none_or(|t| t.source() != i) {
+                *last = Some(trees.tree(i));
+            }
+            let tree = last.as_ref().expect("just kept");
+            tree.compose(&self.improvement.maps, j).map(Cow::Owned)
+        };
         let corresponded = Corresponded::from_final_maps(&self.points(), reference, &map)?;
         let procrustes = corresponded.procrustes();
         let _ = self.morphometrics.set(Morphometrics {
@@ -433,6 +518,31 @@ pub fn run_on_maps(
         }
         _ => None,
     };
+    let (accuracy_pairs, sampled_accuracy) = match (&improvement.completion, &completed) {
+        (Some(_), None) => {
+            let n = initial.shape_count();
+            let pairs = accuracy_sample(n, ACCURACY_SAMPLE);
+            let sampled = if truth.iter().any(Truth::is_some) {
+                let maps = improvement.final_maps_of(&pairs)?;
+                let started = Instant::now();
+                let accuracy = evaluate(&maps, &truth, &metrics);
+                evaluate_seconds += started.elapsed().as_secs_f64();
+                Some(accuracy)
+            } else {
+                None
+            };
+            let all = pairs.len() == n * (n - 1);
+            let which = if all {
+                AccuracyPairs::All
+            } else {
+                AccuracyPairs::Sampled(pairs.len())
+            };
+            (which, sampled)
+        }
+        _ => (AccuracyPairs::All, None),
+    };
+    let optimize_seconds = start.elapsed().as_secs_f64() - evaluate_seconds;
+    let start = Instant::now();
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
     let order = crate::structure::collection_order(&points, &initial);
     let trust = assess_trust(
@@ -445,7 +555,8 @@ pub fn run_on_maps(
     );
     let timings = Timings {
         evaluate: evaluate_seconds,
-        optimize: start.elapsed().as_secs_f64() - evaluate_seconds,
+        optimize: optimize_seconds,
+        order: start.elapsed().as_secs_f64(),
         ..Timings::default()
     };
     Ok(RunResult {
@@ -459,6 +570,8 @@ pub fn run_on_maps(
         improvement,
         completed,
         accuracy,
+        sampled_accuracy,
+        accuracy_pairs,
         order,
         timings,
         options: options.clone(),
@@ -516,4 +629,33 @@ pub fn compare(
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_accuracy_sample_is_fixed_distinct_and_uniform() {
+        let sample = accuracy_sample(300, 2_000);
+        assert_eq!(
+            sample,
+            accuracy_sample(300, 2_000),
+            "the same pairs every time"
+        );
+        assert_eq!(sample.len(), 2_000);
+        assert!(
+            sample.windows(2).all(|w| w[0] < w[1]),
+            "distinct, row-major"
+        );
+        assert!(sample.iter().all(|&(i, j)| i != j && i < 300 && j < 300));
+        // Uniform: about a third of the sources in each third, targets too (± 5 σ).
+        for pick in [|p: &(usize, usize)| p.0, |p: &(usize, usize)| p.1] {
+            let low = sample.iter().filter(|p| pick(p) < 100).count() as f64;
+            assert!((low - 2_000.0 / 3.0).abs() < 5.0 * 21.1, "{low}");
+        }
+        // No more pairs than there are: all of them.
+        assert_eq!(accuracy_sample(4, 100).len(), 12);
+        assert_eq!(accuracy_sample(4, 12), accuracy_sample(4, 1_000));
+    }
 }
