@@ -4,6 +4,8 @@
 use crate::{ContourMap, Error, MapCollection, Result};
 use nalgebra::Point2;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write;
 use std::path::Path;
 
 /// Reads a `points/` folder: one `NAME.csv` with header `x,y` per shape, sorted by name.
@@ -84,72 +86,167 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
     }
 }
 
-/// `source,target,point,image` rows for every map, ordered by source, target and point.
+/// [`write_maps_csv`] into memory.
+#[cfg(test)]
+pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    write_maps_csv(maps, names, &mut bytes).expect("writing to memory does not fail");
+    bytes
+}
+
+/// Writes `source,target,point,image` rows for every map to `out`, ordered by source, target
+/// and point, streamed (a maps file of a large collection is gigabytes).
 ///
 /// Written by the csv crate, so a shape name with a comma, a quote or a line break is quoted
 /// (and [`read_maps`] reads it back); other names are written as they are.
-pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    // Writing to memory fails only for records of different lengths, which these are not.
-    let written = "writing CSV to memory cannot fail";
-    writer
-        .write_record(["source", "target", "point", "image"])
-        .expect(written);
-    for (i, j) in maps.pairs() {
-        let map = maps.get(i, j).expect("listed pair has a map");
+///
+/// # Errors
+/// Those of `out`.
+pub fn write_maps_csv(
+    maps: &MapCollection,
+    names: &[String],
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    writer.write_record(["source", "target", "point", "image"])?;
+    let (mut p_text, mut q_text) = (String::new(), String::new());
+    for ((i, j), map) in maps.table().iter() {
         for (p, q) in map.image().iter().enumerate() {
-            let (p, q) = (p.to_string(), q.to_string());
-            writer
-                .write_record([names[i].as_str(), names[j].as_str(), &p, &q])
-                .expect(written);
+            p_text.clear();
+            q_text.clear();
+            let _ = write!(p_text, "{p}");
+            let _ = write!(q_text, "{q}");
+            writer.write_record([names[i].as_str(), names[j].as_str(), &p_text, &q_text])?;
         }
     }
-    writer.into_inner().expect(written)
+    writer.flush()
 }
 
-/// NumPy `.npy` (format 1.0) of an `n × n × N` int32 array, `[source, target, point] = image`,
-/// the identity on the diagonal; `None` when shapes differ in point count or a map is missing.
-pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
-    let n = maps.shape_count();
-    let len = *maps.sizes().first()?;
-    if maps.sizes().iter().any(|&s| s != len) || !maps.is_complete() {
-        return None;
-    }
-    let mut header =
-        format!("{{'descr': '<i4', 'fortran_order': False, 'shape': ({n}, {n}, {len}), }}");
+/// The `.npy` (format 1.0) header of a little-endian int32 array of `shape`, padded so the
+/// data starts at a multiple of 64 bytes.
+fn npy_header(shape: &[usize]) -> Vec<u8> {
+    let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
+    let dims = if dims.len() == 1 {
+        format!("{},", dims[0])
+    } else {
+        dims.join(", ")
+    };
+    let mut header = format!("{{'descr': '<i4', 'fortran_order': False, 'shape': ({dims}), }}");
     // Magic (6) + version (2) + header length (2) + header + '\n' is a multiple of 64.
     while (10 + header.len() + 1) % 64 != 0 {
         header.push(' ');
     }
     header.push('\n');
-    let mut bytes = Vec::with_capacity(10 + header.len() + 4 * n * n * len);
+    let mut bytes = Vec::with_capacity(10 + header.len());
     bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
     bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
     bytes.extend_from_slice(header.as_bytes());
-    for i in 0..n {
-        for j in 0..n {
-            for p in 0..len as u32 {
-                let q = if i == j { p } else { maps.get(i, j)?.apply(p) };
-                bytes.extend_from_slice(&(q as i32).to_le_bytes());
-            }
-        }
-    }
-    Some(bytes)
+    bytes
 }
 
-/// Reads maps for the shapes `names` (with `sizes[i]` points each) from a `.npy` array
-/// (`n × n × N`, little-endian int32 or int64, C order) or a `source,target,point,image` CSV.
+/// [`write_maps_npy`] into memory; `None` when there is no such array.
+#[cfg(test)]
+pub fn maps_npy(maps: &MapCollection) -> Option<Vec<u8>> {
+    let mut bytes = Vec::new();
+    write_maps_npy(maps, &mut bytes)
+        .expect("writing to memory does not fail")
+        .then_some(bytes)
+}
+
+/// Writes the NumPy `.npy` (format 1.0) of an `n × n × N` int32 array to `out`, `[source,
+/// target, point] = image`, the identity on the diagonal, streamed; false (and nothing
+/// written) when shapes differ in point count or a map is missing.
 ///
 /// # Errors
-/// [`Error::Input`] naming the file (and line) for a malformed file, an unknown shape name, an
-/// image outside its target, or a pair left incomplete.
-pub fn read_maps(path: &Path, names: &[String], sizes: &[usize]) -> Result<MapCollection> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    if bytes.starts_with(b"\x93NUMPY") {
-        parse_npy(&bytes, path, sizes)
-    } else {
-        parse_maps_csv(&bytes, path, names, sizes)
+/// Those of `out`.
+pub fn write_maps_npy(maps: &MapCollection, out: &mut dyn Write) -> std::io::Result<bool> {
+    let n = maps.shape_count();
+    let Some(&len) = maps.sizes().first() else {
+        return Ok(false);
+    };
+    if maps.sizes().iter().any(|&s| s != len) || !maps.is_complete() {
+        return Ok(false);
     }
+    out.write_all(&npy_header(&[n, n, len]))?;
+    let identity: Vec<u32> = (0..len as u32).collect();
+    let mut block = Vec::with_capacity(4 * len);
+    for i in 0..n {
+        for j in 0..n {
+            let image = if i == j {
+                &identity[..]
+            } else {
+                maps.get(i, j).expect("a complete collection").image()
+            };
+            block.clear();
+            image
+                .iter()
+                .for_each(|&q| block.extend_from_slice(&(q as i32).to_le_bytes()));
+            out.write_all(&block)?;
+        }
+    }
+    Ok(true)
+}
+
+/// Streams the maps of `maps` to `out` as a NumPy `.npy` (format 1.0) int32 array of shape
+/// `(maps, N)`: row r is the image of the r-th map in row-major order of its pair (the order
+/// of `graph_costs.csv`). False (and nothing written) when the shapes differ in point count.
+///
+/// # Errors
+/// Those of `out`.
+pub fn write_graph_npy(maps: &MapCollection, out: &mut dyn Write) -> std::io::Result<bool> {
+    let Some(&len) = maps.sizes().first() else {
+        return Ok(false);
+    };
+    if maps.sizes().iter().any(|&s| s != len) {
+        return Ok(false);
+    }
+    out.write_all(&npy_header(&[maps.len(), len]))?;
+    let mut block = Vec::with_capacity(4 * len);
+    for (_, map) in maps.table().iter() {
+        block.clear();
+        map.image()
+            .iter()
+            .for_each(|&q| block.extend_from_slice(&(q as i32).to_le_bytes()));
+        out.write_all(&block)?;
+    }
+    Ok(true)
+}
+
+/// Reads a [`write_graph_npy`] array: the maps of `pairs` (in that order, one row each) between
+/// shapes of `sizes[i]` points.
+///
+/// # Errors
+/// [`Error::Input`] naming the file for a malformed array, one whose shape does not fit
+/// `pairs` and `sizes`, or an image outside its target.
+pub fn read_graph_npy(
+    path: &Path,
+    pairs: &[(usize, usize)],
+    sizes: &[usize],
+) -> Result<MapCollection> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let (shape, value) = npy_array(&bytes, path)?;
+    let len = sizes.first().copied().unwrap_or(0);
+    let bad = |problem: String| Error::input(path, format!("not a usable map array: {problem}"));
+    if shape != [pairs.len(), len] || sizes.iter().any(|&s| s != len) {
+        return Err(bad(format!(
+            "shape {shape:?}, expected [{}, {len}] for these pairs",
+            pairs.len()
+        )));
+    }
+    let mut maps = MapCollection::new(sizes.to_vec());
+    for (r, &(i, j)) in pairs.iter().enumerate() {
+        let image: Vec<u32> = (0..len)
+            .map(|p| {
+                let q = value(r * len + p);
+                u32::try_from(q)
+                    .ok()
+                    .filter(|&q| (q as usize) < len)
+                    .ok_or_else(|| bad(format!("[{r}, {p}] = {q} is not a point")))
+            })
+            .collect::<Result<_>>()?;
+        maps.insert(i, j, ContourMap::new(image))?;
+    }
+    Ok(maps)
 }
 
 /// Checks that maps read from `path` can be improved: every map has its reverse, and the
@@ -197,7 +294,9 @@ pub fn check_improvable(maps: &MapCollection, names: &[String], path: &Path) -> 
     Ok(())
 }
 
-fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection> {
+/// The shape of a little-endian int32 or int64 `.npy` array in C order, and a reader of its
+/// k-th value.
+fn npy_array<'a>(bytes: &'a [u8], path: &Path) -> Result<(Vec<usize>, impl Fn(usize) -> i64 + 'a)> {
     let bad = |problem: &str| Error::input(path, format!("not a usable .npy map array: {problem}"));
     let (header_len, start) = match bytes.get(6) {
         Some(1) if bytes.len() >= 10 => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10),
@@ -242,18 +341,14 @@ fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection
             })
         })
         .collect::<Result<_>>()?;
-    let n = sizes.len();
-    let len = sizes.first().copied().unwrap_or(0);
-    if shape != [n, n, len] || sizes.iter().any(|&s| s != len) {
-        return Err(bad(&format!(
-            "shape {shape:?}, expected [{n}, {n}, {len}] for these points"
-        )));
-    }
     let data = &bytes[start + header_len..];
-    if data.len() != n * n * len * width {
+    let values = shape
+        .iter()
+        .try_fold(width, |size: usize, &d| size.checked_mul(d));
+    if values != Some(data.len()) {
         return Err(bad("data length does not match the shape"));
     }
-    let value = |k: usize| -> i64 {
+    let value = move |k: usize| -> i64 {
         let b = &data[k * width..(k + 1) * width];
         if width == 4 {
             i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as i64
@@ -261,6 +356,34 @@ fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection
             i64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])
         }
     };
+    Ok((shape, value))
+}
+
+/// Reads maps for the shapes `names` (with `sizes[i]` points each) from a `.npy` array
+/// (`n × n × N`, little-endian int32 or int64, C order) or a `source,target,point,image` CSV.
+///
+/// # Errors
+/// [`Error::Input`] naming the file (and line) for a malformed file, an unknown shape name, an
+/// image outside its target, or a pair left incomplete.
+pub fn read_maps(path: &Path, names: &[String], sizes: &[usize]) -> Result<MapCollection> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    if bytes.starts_with(b"\x93NUMPY") {
+        parse_npy(&bytes, path, sizes)
+    } else {
+        parse_maps_csv(&bytes, path, names, sizes)
+    }
+}
+
+fn parse_npy(bytes: &[u8], path: &Path, sizes: &[usize]) -> Result<MapCollection> {
+    let bad = |problem: &str| Error::input(path, format!("not a usable .npy map array: {problem}"));
+    let (shape, value) = npy_array(bytes, path)?;
+    let n = sizes.len();
+    let len = sizes.first().copied().unwrap_or(0);
+    if shape != [n, n, len] || sizes.iter().any(|&s| s != len) {
+        return Err(bad(&format!(
+            "shape {shape:?}, expected [{n}, {n}, {len}] for these points"
+        )));
+    }
     let mut maps = MapCollection::new(sizes.to_vec());
     for i in 0..n {
         for j in (0..n).filter(|&j| j != i) {

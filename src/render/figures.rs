@@ -167,14 +167,23 @@ fn panel<T>(table: &PairTable<T>, value: impl Fn(&T) -> Option<f64>) -> PairTabl
     out
 }
 
-/// Every plot a run has, with the file stem it is written under (`plots/STEM.png`).
+/// Most shapes for which the per-pair matrices, the usage graph and the report's thumbnails
+/// and pair table are drawn: past it a cell or a node is below a pixel and the report would
+/// hold one row per map; the cumulative and per-iteration plots are drawn at any size.
+pub const MAX_PICTURE_SHAPES: usize = 300;
+
+/// Every plot a run has, with the file stem it is written under (`plots/STEM.png`); past
+/// [`MAX_PICTURE_SHAPES`] shapes only the cumulative and per-iteration ones (the matrices'
+/// and the usage graph's data are in pairs.csv, usage.csv and usage.dot).
 pub fn figures(result: &RunResult) -> Vec<(&'static str, Figure)> {
     let mut out = cumulative_errors(result);
     out.extend(consistency_curves(result));
-    out.extend(error_matrices(result));
-    out.extend(lp_costs(result));
-    out.push(("usage", usage_matrix(result)));
-    out.push(("usage_graph", usage_graph(result)));
+    if result.shapes.len() <= MAX_PICTURE_SHAPES {
+        out.extend(error_matrices(result));
+        out.extend(lp_costs(result));
+        out.push(("usage", usage_matrix(result)));
+        out.push(("usage_graph", usage_graph(result)));
+    }
     out.push(("iterations", iterations(result)));
     // No morphometric plots when they cannot be computed (final maps missing).
     if let Ok(morphometrics) = result.morphometrics() {

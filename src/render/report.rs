@@ -82,7 +82,7 @@ fn stats(accuracy: &PairTable<Accuracy>, pick: fn(&Accuracy) -> Option<f64>) -> 
 fn summary(result: &RunResult, html: &mut String) {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
-    let last = result.accuracy.last().unwrap_or(first);
+    let last = result.final_accuracy();
     let points = result.shapes.first().map_or(0, |s| s.shape.len());
     html.push_str(
         "<table><thead><tr><th></th><th>initial</th><th>final</th></tr></thead><tbody>\n",
@@ -241,7 +241,7 @@ fn pairs_table(result: &RunResult, html: &mut String) {
     let improvement = &result.improvement;
     let first = &result.accuracy[0];
     let last = result.accuracy.last().unwrap_or(first);
-    let paths = improvement.expanded_paths();
+    let paths = improvement.graph_paths();
     let lp = &improvement.iterations[0].lp;
     html.push_str(
         "<p>Click a column header to sort.</p><div class=\"scroll\"><table class=\"sortable\"><thead><tr>\
@@ -338,7 +338,18 @@ pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture])
     summary(result, &mut html);
     shapes_to_check(result, &mut html);
     html.push_str("<h2>Collection</h2>\n");
-    thumbnails(result, &mut html);
+    let small = result.shapes.len() <= super::figures::MAX_PICTURE_SHAPES;
+    if small {
+        thumbnails(result, &mut html);
+    } else {
+        let _ = writeln!(
+            html,
+            "<p>{} shapes: past {} the thumbnails, the matrices and the pair table are left \
+             out (see shapes.csv, pairs.csv, usage.csv).</p>",
+            result.shapes.len(),
+            super::figures::MAX_PICTURE_SHAPES
+        );
+    }
     html.push_str("<h2>Plots</h2>\n");
     pictures(plots, &mut html);
     if !transfers.is_empty() {
@@ -353,8 +364,10 @@ pub fn report_html(result: &RunResult, plots: &[Picture], transfers: &[Picture])
     }
     html.push_str("<h2>Iterations</h2>\n");
     iteration_table(result, &mut html);
-    html.push_str("<h2>Pairs</h2>\n");
-    pairs_table(result, &mut html);
+    if small {
+        html.push_str("<h2>Pairs</h2>\n");
+        pairs_table(result, &mut html);
+    }
     html.push_str("<script>\n");
     html.push_str(SORT_SCRIPT);
     html.push_str("\n</script>\n</body></html>\n");

@@ -67,6 +67,8 @@
 mod normal;
 mod sparse;
 
+pub(crate) use sparse::normal_fill;
+
 use crate::{Error, Result};
 use normal::{Normal, RESIDUAL_OVER_MU};
 

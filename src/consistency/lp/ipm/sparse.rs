@@ -23,6 +23,45 @@ const SPARSE_MAX_FILL: f64 = 0.15;
 /// 1,300 shapes 0.3%.
 const SPARSE_MAX_DENSITY: f64 = 0.02;
 
+/// The lower triangle of M's pattern (AᵀDA + diag for `rows` over `nv` variables) in
+/// compressed columns: column pointers and sorted row indices.
+fn lower_pattern(nv: usize, rows: &[[u32; 3]]) -> (Vec<usize>, Vec<usize>) {
+    let mut below: Vec<Vec<usize>> = (0..nv).map(|e| vec![e]).collect();
+    for &[a, b, c] in rows {
+        let (a, b, c) = (a as usize, b as usize, c as usize);
+        below[a].push(b);
+        below[a].push(c);
+        below[b].push(c);
+    }
+    let mut col_ptr = Vec::with_capacity(nv + 1);
+    let mut row_idx = Vec::new();
+    col_ptr.push(0);
+    for mut column in below {
+        column.sort_unstable();
+        column.dedup();
+        row_idx.extend(column);
+        col_ptr.push(row_idx.len());
+    }
+    (col_ptr, row_idx)
+}
+
+/// The entries of the lower triangles of M (the pattern of AᵀDA + diag for `rows` over `nv`
+/// variables) and of its AMD-ordered Cholesky factor: what a sparse factorisation needs,
+/// whether or not [`SparseNormal::worth_it`] would take it. `None` when the symbolic
+/// factorisation fails.
+pub(crate) fn normal_fill(nv: usize, rows: &[[u32; 3]]) -> Option<(usize, usize)> {
+    let (col_ptr, row_idx) = lower_pattern(nv, rows);
+    let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
+    let symbolic = factorize_symbolic_cholesky(
+        pattern,
+        Side::Lower,
+        SymmetricOrdering::Amd,
+        Default::default(),
+    )
+    .ok()?;
+    Some((row_idx.len(), symbolic.len_val()))
+}
+
 /// M = AᵀDA + diag as a sparse matrix with a fixed pattern (two edges are coupled when they
 /// share a triangle), its symbolic Cholesky factorisation (fill-reducing AMD order, computed
 /// once per solve) and the numeric factor of the current iteration.
@@ -62,22 +101,7 @@ impl SparseNormal {
         max_fill: f64,
         par: Par,
     ) -> Option<SparseNormal> {
-        let mut below: Vec<Vec<usize>> = (0..nv).map(|e| vec![e]).collect();
-        for &[a, b, c] in rows {
-            let (a, b, c) = (a as usize, b as usize, c as usize);
-            below[a].push(b);
-            below[a].push(c);
-            below[b].push(c);
-        }
-        let mut col_ptr = Vec::with_capacity(nv + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for mut column in below {
-            column.sort_unstable();
-            column.dedup();
-            row_idx.extend(column);
-            col_ptr.push(row_idx.len());
-        }
+        let (col_ptr, row_idx) = lower_pattern(nv, rows);
         let dense_lower = nv as f64 * (nv as f64 + 1.0) / 2.0;
         if row_idx.len() as f64 > SPARSE_MAX_DENSITY * dense_lower {
             return None;
