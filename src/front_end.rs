@@ -44,6 +44,34 @@ pub struct FrontEnd {
 /// [`Features::Auto`] keeps curvature whatever the warp residuals say.
 pub const SELF_AMBIGUOUS_SHARE: f64 = 0.5;
 
+/// The share of shapes that are self-ambiguous ([`FrontEnd::self_ambiguous`]), judged on
+/// every shape's curvature signal over the pairs a run aligns, as [`Features::Auto`] measures
+/// it in [`crate::match_pairs`].
+///
+/// # Complexity
+/// One cyclic DTW per shape against itself turned, on the pairs' signals (see `trust`).
+pub fn self_ambiguous_share(
+    curvature: &[&crate::features::Signal],
+    pairs: &[(usize, usize)],
+    step_penalty: f64,
+) -> f64 {
+    let twins = crate::trust::self_ambiguous_signals(curvature, pairs, step_penalty);
+    twins.iter().filter(|&&t| t).count() as f64 / curvature.len().max(1) as f64
+}
+
+/// The front end [`Features::Auto`] keeps given the candidates' scores and the collection's
+/// [`self_ambiguous_share`]: curvature from [`SELF_AMBIGUOUS_SHARE`] on, else [`choose`].
+///
+/// # Panics
+/// When `candidates` is empty.
+pub fn choose_front_end(candidates: &[Candidate], self_ambiguous: f64) -> Features {
+    if self_ambiguous >= SELF_AMBIGUOUS_SHARE {
+        Features::CANDIDATES[0]
+    } else {
+        choose(candidates)
+    }
+}
+
 /// The front end [`Features::Auto`] keeps: the first candidate (curvature) unless the
 /// lowest-scoring other is below [`SWITCH_MARGIN`] times its score. Ties go to the earlier
 /// candidate.

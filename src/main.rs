@@ -4,11 +4,13 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::front_end::FrontEnd;
-use contourmaps::output::{write_compare, write_eval, write_lps, write_matching, SkippedShape};
-use contourmaps::render::{check_pair_names, compare_chart, render_run, stack_svg, RenderOptions};
+use contourmaps::output::{
+    write_compare, write_eval, write_matching, write_run_folder, OutputOptions, SkippedShape,
+};
+use contourmaps::render::{check_pair_names, compare_chart, stack_svg, RenderOptions};
 use contourmaps::{
     check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
-    shapes_from_points, write_maps_csv, write_run, AlignOptions, Collection, Features, FinalMaps,
+    shapes_from_points, write_maps_csv, AlignOptions, Collection, Features, FinalMaps,
     ImproveOptions, LoadOptions, MapCollection, Method, Metric, MorphometricsOptions, Prepared,
     Progress, Refine, RunOptions, RunResult, Staging,
 };
@@ -575,19 +577,16 @@ fn finish_run(
     skipped: &[SkippedShape],
     output: &OutputArgs,
 ) -> Result<()> {
-    let bars = Bars::new();
-    write_run(result, &staging, skipped, &bars)?;
-    if output.export_lp {
-        write_lps(result, &staging)?;
-    }
-    if !output.no_render {
-        let options = RenderOptions::default()
+    let render = (!output.no_render).then(|| {
+        RenderOptions::default()
             .with_transfer(output.transfer)
-            .with_pairs(output.pair.clone());
-        render_run(result, &options, &staging, &bars)?;
-    }
+            .with_pairs(output.pair.clone())
+    });
+    let options = OutputOptions::default()
+        .with_render(render)
+        .with_export_lp(output.export_lp);
     let out = staging.target().to_path_buf();
-    staging.commit()?;
+    write_run_folder(result, staging, skipped, &options, &Bars::new())?;
     if let Some(warning) = result.trust.warning() {
         eprintln!("warning: {warning}");
     }

@@ -10,7 +10,8 @@ use std::path::Path;
 /// the outline are rejected: they almost certainly belong to another shape or frame.
 pub const MAX_ANNOTATION_DISTANCE: f64 = 0.05;
 
-/// Reads `x,y,label` rows (header optional).
+/// Reads `x,y,label` rows (header optional). Each point must lie near `outline`; an empty
+/// `outline` checks nothing (for annotations read alone).
 ///
 /// # Errors
 /// [`Error::Input`] naming the file and line for unknown header columns, a missing column,
@@ -289,6 +290,10 @@ impl<'a> Nearness<'a> {
     }
 
     fn check(&mut self, path: &Path, line: usize, p: Point2<f64>) -> Result<()> {
+        if self.outline.is_empty() {
+            // Annotations read alone: nothing to check against.
+            return Ok(());
+        }
         if self.columns > 0 && self.near(p) {
             return self.within_budget(path);
         }
@@ -443,6 +448,13 @@ mod tests {
             e.starts_with("b.labels.csv:1: unknown columns \"u,v,w\""),
             "{e}"
         );
+        // Read alone (an empty outline), a far point is kept.
+        let alone = parse_labels(
+            "50,50,away\n",
+            Path::new("b.labels.csv"),
+            &Contour::new(vec![]),
+        );
+        assert_eq!(alone.unwrap()[0].1, "away");
         let e = parse_landmarks("", Path::new("b.landmarks.csv"), &square()).unwrap_err();
         assert_eq!(e.to_string(), "b.landmarks.csv: no annotation rows");
     }

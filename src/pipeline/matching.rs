@@ -4,7 +4,7 @@ use super::PreparedShape;
 use crate::dtw::{align_pairs, align_pairs_anchored, all_pairs, AnchorOrder, PairwiseMaps};
 use crate::elastic::refine_pairs;
 use crate::features::{Features, Signal, TurningSample};
-use crate::front_end::{choose, Candidate, FrontEnd, SELF_AMBIGUOUS_SHARE};
+use crate::front_end::{choose_front_end, self_ambiguous_share, Candidate, FrontEnd};
 use crate::planar_fit::mean_warp_residual;
 use crate::{AlignOptions, Error, MapCollection, PairTable, Progress, Refine, Result};
 use nalgebra::Point2;
@@ -65,7 +65,9 @@ pub struct Matching {
 /// [`Error::InvalidOption`] for options that fail [`AlignOptions::validate`];
 /// [`Error::InvalidMaps`] for a pair that is not of two distinct shapes `i < j` of `shapes`;
 /// [`Error::InvalidOption`] for an anchor that no shape carries; [`Error::Anchors`] for a pair
-/// whose shared anchors lie in different cyclic orders on its two outlines.
+/// whose shared anchors lie in different cyclic orders on its two outlines;
+/// [`Error::Cancelled`] when `progress` asks to stop ([`Progress::cancelled`], polled between
+/// pairs).
 ///
 /// # Complexity
 /// One cyclic alignment per pair and candidate ([`crate::dtw::align_cyclic`]), plus
@@ -100,6 +102,10 @@ pub fn match_pairs(
         let PairwiseMaps { maps, costs } =
             align_signals(&signals, anchors, pairs, options, progress)
                 .map_err(|e| order_error(shapes, options, e))?;
+        if progress.cancelled() {
+            progress.finish();
+            return Err(Error::Cancelled);
+        }
         Matching {
             maps,
             costs,
@@ -114,31 +120,28 @@ pub fn match_pairs(
     } else {
         let points: Vec<&[Point2<f64>]> =
             shapes.iter().map(|s| s.shape.points.as_slice()).collect();
-        let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = candidates
-            .iter()
-            .map(|&features| {
-                let signals: Vec<Signal> = shapes
-                    .iter()
-                    .map(|s| Signal::of(&s.shape, features, options.smoothing))
-                    .collect();
-                let borrowed: Vec<&Signal> = signals.iter().collect();
-                let maps = align_signals(&borrowed, anchors, pairs, options, progress)
-                    .map_err(|e| order_error(shapes, options, e))?;
-                let residual = mean_warp_residual(&points, &maps.maps);
-                Ok((Candidate { features, residual }, maps, signals))
-            })
-            .collect::<Result<_>>()?;
+        let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = Vec::new();
+        for &features in candidates {
+            let signals: Vec<Signal> = shapes
+                .iter()
+                .map(|s| Signal::of(&s.shape, features, options.smoothing))
+                .collect();
+            let borrowed: Vec<&Signal> = signals.iter().collect();
+            let maps = align_signals(&borrowed, anchors, pairs, options, progress)
+                .map_err(|e| order_error(shapes, options, e))?;
+            if progress.cancelled() {
+                progress.finish();
+                return Err(Error::Cancelled);
+            }
+            let residual = mean_warp_residual(&points, &maps.maps);
+            scored.push((Candidate { features, residual }, maps, signals));
+        }
         let scores: Vec<Candidate> = scored.iter().map(|(c, _, _)| *c).collect();
         // Where most shapes are their own near twins, the residual cannot see which twin a map
         // took: curvature's own signals judge the symmetry, and curvature is kept.
         let curvature: Vec<&Signal> = scored[0].2.iter().collect();
-        let twins = crate::trust::self_ambiguous_signals(&curvature, pairs, options.step_penalty);
-        let self_ambiguous = twins.iter().filter(|&&t| t).count() as f64 / n.max(1) as f64;
-        let chosen = if self_ambiguous >= SELF_AMBIGUOUS_SHARE {
-            Features::CANDIDATES[0]
-        } else {
-            choose(&scores)
-        };
+        let self_ambiguous = self_ambiguous_share(&curvature, pairs, options.step_penalty);
+        let chosen = choose_front_end(&scores, self_ambiguous);
         let at = scores.iter().position(|c| c.features == chosen);
         let (_, maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
         for (shape, signal) in shapes.iter_mut().zip(signals) {
