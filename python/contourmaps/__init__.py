@@ -16,9 +16,10 @@ So the points of shape j that correspond to the points of shape i are
 ``points[j][final[i, j]]``.
 
 One outline: :func:`read`, :func:`read_annotations`, :func:`resample`, :func:`curvature`,
-:func:`align`. A collection: :class:`Collection` (from arrays or
+:func:`align`; TPS files: :func:`read_tps`, :func:`write_tps`. A collection: :class:`Collection` (from arrays or
 :meth:`Collection.from_folder`), :meth:`Collection.run` giving a :class:`Result`, which holds
-everything ``contourmaps run`` writes and :meth:`Result.write` writes it. Maps from any
+everything ``contourmaps run`` writes (the morphometrics too: :attr:`Result.corresponded`,
+:meth:`Result.procrustes`) and :meth:`Result.write` writes it. Maps from any
 method: :func:`improve`, :func:`evaluate`. The pairwise stage on a cluster:
 :meth:`Collection.neighbor_pairs`, :func:`align_pairs`, :func:`choose_front_end`,
 :func:`assemble_maps` and :func:`improve` (see ``examples/dask_pairs.py``).
@@ -44,6 +45,8 @@ __all__ = [
     "FRONT_ENDS",
     "read",
     "read_annotations",
+    "read_tps",
+    "write_tps",
     "resample",
     "curvature",
     "align",
@@ -293,6 +296,69 @@ def read_annotations(path: Union[str, "os.PathLike[str]"], outline: Any = None) 
     return {name: (float(x), float(y)) for name, (x, y) in zip(first, second)}
 
 
+def read_tps(path: Union[str, "os.PathLike[str]"]) -> List[Dict[str, Any]]:
+    """Read a TPS file (Rohlf's tpsDig format), its numbers exactly as written.
+
+    Returns:
+        one dict per specimen, in file order: ``id``, ``image`` and ``comment`` (str or None:
+        ``ID=``, ``IMAGE=``, ``COMMENT=``), ``scale`` (float or None: ``SCALE=``),
+        ``landmarks`` (float64 (k, 2): the ``LM=`` points) and ``curves`` (a list of float64
+        (m, 2): each ``CURVES=`` or ``OUTLINES=`` curve's ``POINTS=``). The coordinates are
+        tpsDig's (y up), not scaled; as a collection's input (:meth:`Collection.from_folder`)
+        they are multiplied by ``SCALE=`` and y is negated.
+
+    Raises:
+        Error: a malformed block (the message names the file and line), or no specimen.
+        OSError: the file cannot be read.
+    """
+    return _native.read_tps(str(path))
+
+
+def write_tps(specimens: Sequence[Mapping[str, Any]],
+              path: Union[str, "os.PathLike[str]"]) -> None:
+    """Write specimens to the TPS file ``path`` (replacing it), the inverse of :func:`read_tps`.
+
+    Args:
+        specimens: dicts as :func:`read_tps` returns: ``landmarks`` ((k, 2), may be empty or
+            absent), ``curves`` (a list of (m, 2), may be absent), and optional ``id``,
+            ``image``, ``comment`` (str) and ``scale`` (a positive number).
+        path: the file to write.
+
+    Every number is written in the shortest form that reads back as the same float64, so
+    ``read_tps(p)`` after ``write_tps(s, p)`` gives ``s``'s numbers exactly.
+
+    Raises:
+        Error: a specimen without the right keys or arrays.
+        OSError: the file cannot be written.
+    """
+    def text(specimen: Mapping[str, Any], key: str) -> Optional[str]:
+        value = specimen.get(key)
+        return None if value is None else str(value)
+
+    def points(value: Any, what: str) -> np.ndarray:
+        array = _numeric(value, what)
+        if array.size == 0:
+            return np.zeros((0, 2))
+        if array.ndim != 2 or array.shape[1] != 2:
+            raise Error(f"{what}: expected an (m, 2) array of points, got shape "
+                        f"{tuple(array.shape)}")
+        return _native_layout(array, np.float64)
+
+    native = []
+    for k, specimen in enumerate(specimens):
+        if not isinstance(specimen, Mapping):
+            raise Error(f"specimens[{k}]: expected a dict, got {type(specimen).__name__}")
+        scale = _number(specimen.get("scale"), f"specimens[{k}]['scale']", optional=True)
+        if scale is not None and not scale > 0:
+            raise Error(f"specimens[{k}]['scale']: expected a positive number, got {scale}")
+        landmarks = points(specimen.get("landmarks", ()), f"specimens[{k}]['landmarks']")
+        curves = [points(curve, f"specimens[{k}]['curves'][{c}]")
+                  for c, curve in enumerate(specimen.get("curves", ()) or ())]
+        native.append((text(specimen, "id"), text(specimen, "image"), scale,
+                       text(specimen, "comment"), landmarks, curves))
+    _native.write_tps(native, str(path))
+
+
 def resample(outline: Any, points: int = 256) -> np.ndarray:
     """Resample an outline to ``points`` points equally spaced by arc length.
 
@@ -422,6 +488,9 @@ class Result:
         summary: the dict of ``summary.json`` (its ``timings.write`` is 0 until written).
         front_end: the front end the DTW maps came from (None for maps given to
             :func:`improve`).
+        reference: the reference shape's name of the morphometrics.
+        corresponded: float64 (n, R, 2): every shape in the reference's point order
+            (``corresponded/corresponded.npy``); :meth:`procrustes` fits them.
     """
 
     def __init__(self, native: Any) -> None:
@@ -483,6 +552,40 @@ class Result:
     @property
     def front_end(self) -> Optional[str]:
         return self._native.front_end
+
+    def _morphometrics(self) -> Dict[str, Any]:
+        return self._cached("morphometrics", self._native.morphometrics)
+
+    @property
+    def reference(self) -> str:
+        """The reference shape's name: the one every shape is put in the point order of
+        (``reference=`` of the run, else the medoid under the final maps)."""
+        return self._morphometrics()["reference"]
+
+    @property
+    def corresponded(self) -> np.ndarray:
+        """float64 (n, R, 2): every shape's points in the reference's point order, row p of
+        shape j the point of j the final map from the reference sends point p to, in the
+        shape's own coordinates (``corresponded/corresponded.npy``). Computed on first use."""
+        return self._morphometrics()["corresponded"]
+
+    def procrustes(self) -> Dict[str, Any]:
+        """The generalized Procrustes analysis of :attr:`corresponded` and its PCA.
+
+        Returns:
+            a dict: ``aligned`` float64 (n, R, 2), each shape centred, at unit centroid size
+            and rotated onto the mean (``corresponded/aligned.npy``); ``mean`` (R, 2);
+            ``centroid_sizes`` (n,), each shape's size before scaling; ``distances`` (n,), each
+            aligned shape's distance from the mean; ``mirrored`` (list of bool), the shapes
+            mirrored before the fit (their maps from the reference reverse orientation);
+            ``iterations`` and ``converged``; ``pca``, a dict of ``variance`` (k,) (largest
+            first), ``total_variance``, ``scores`` (n, k) and ``loadings`` (k, 2R) over the
+            flattened coordinates (x0, y0, x1, y1, …) (``corresponded/pca.csv``).
+        """
+        d = self._morphometrics()
+        keys = ("aligned", "mean", "centroid_sizes", "distances", "mirrored", "iterations",
+                "converged", "pca")
+        return {key: d[key] for key in keys}
 
     def write(self, out: Union[str, "os.PathLike[str]"], render: bool = True, *,
               transfer: int = 12, pairs: Sequence[Tuple[str, str]] = (),

@@ -12,7 +12,7 @@ use contourmaps::consistency::lp::{LpOptions, LpSolver};
 use contourmaps::front_end::{
     choose_front_end as choose_of, mean_warp_residual, self_ambiguous_share, Candidate, FrontEnd,
 };
-use contourmaps::io::outline_from_points;
+use contourmaps::io::{outline_from_points, TpsSpecimen};
 use contourmaps::output::{
     iterations_table, pairs_table, summary_json, write_run_folder, OutputOptions, SkippedShape,
     Table,
@@ -204,6 +204,35 @@ fn points_of(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Point2<f64>>> {
 fn points_array<'py>(py: Python<'py>, points: &[Point2<f64>]) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
     Ok(flat.into_pyarray(py).reshape([points.len(), 2])?.into_any())
+}
+
+/// The (n, R, 2) array of n configurations of R points each.
+fn configurations_array<'py>(
+    py: Python<'py>,
+    configurations: &[Vec<Point2<f64>>],
+) -> PyResult<Bound<'py, PyAny>> {
+    let len = configurations.first().map_or(0, Vec::len);
+    let flat: Vec<f64> = configurations
+        .iter()
+        .flat_map(|points| points.iter().flat_map(|p| [p.x, p.y]))
+        .collect();
+    Ok(flat
+        .into_pyarray(py)
+        .reshape([configurations.len(), len, 2])?
+        .into_any())
+}
+
+/// The (rows, columns) array of equally long rows.
+fn matrix_array<'py>(
+    py: Python<'py>,
+    rows: &[Vec<f64>],
+    columns: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    Ok(flat
+        .into_pyarray(py)
+        .reshape([rows.len(), columns])?
+        .into_any())
 }
 
 /// An outline from an array, checked as the polyline reader checks a file (`source` names it).
@@ -634,6 +663,64 @@ fn read_annotations<'py>(
     }
 }
 
+/// Every specimen of a TPS file as a dict: `id`, `image`, `scale`, `comment` (None when
+/// absent), `landmarks` (k, 2) and `curves` (a list of (m, 2)), the numbers as written.
+#[pyfunction]
+fn read_tps(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyList>> {
+    let specimens = py
+        .detach(|| contourmaps::io::read_tps(&path))
+        .map_err(py_error)?;
+    let list = PyList::empty(py);
+    for specimen in &specimens {
+        let d = PyDict::new(py);
+        d.set_item("id", &specimen.id)?;
+        d.set_item("image", &specimen.image)?;
+        d.set_item("scale", specimen.scale)?;
+        d.set_item("comment", &specimen.comment)?;
+        d.set_item("landmarks", points_array(py, &specimen.landmarks)?)?;
+        let curves = specimen
+            .curves
+            .iter()
+            .map(|curve| points_array(py, curve))
+            .collect::<PyResult<Vec<_>>>()?;
+        d.set_item("curves", curves)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// One specimen for [`write_tps`]: (id, image, scale, comment, landmarks (k, 2), curves).
+type SpecimenArgs<'py> = (
+    Option<String>,
+    Option<String>,
+    Option<f64>,
+    Option<String>,
+    PyReadonlyArray2<'py, f64>,
+    Vec<PyReadonlyArray2<'py, f64>>,
+);
+
+/// Writes `specimens` to the TPS file `path` (replacing it), as the library writes them.
+#[pyfunction]
+fn write_tps(py: Python<'_>, specimens: Vec<SpecimenArgs<'_>>, path: PathBuf) -> PyResult<()> {
+    let specimens = specimens
+        .iter()
+        .map(|(id, image, scale, comment, landmarks, curves)| {
+            Ok(TpsSpecimen {
+                landmarks: points_of(landmarks)?,
+                curves: curves.iter().map(points_of).collect::<PyResult<_>>()?,
+                image: image.clone(),
+                id: id.clone(),
+                scale: *scale,
+                comment: comment.clone(),
+                line: 0,
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let text = contourmaps::io::write_tps(&specimens);
+    py.detach(|| std::fs::write(&path, text))
+        .map_err(|e| py_error(contourmaps::Error::io(&path, e)))
+}
+
 #[pyfunction]
 fn resample<'py>(
     py: Python<'py>,
@@ -999,6 +1086,55 @@ impl RunOutput {
         summary_json(&self.result, &self.skipped, 0.0).map_err(py_error)
     }
 
+    /// The morphometric results as a dict: `reference` (the reference shape's name),
+    /// `corresponded` (n, R, 2), `indices` (n, R) int64, `reflected` (n,) bool, and the
+    /// Procrustes analysis: `aligned` (n, R, 2), `mean` (R, 2), `centroid_sizes` (n,),
+    /// `distances` (n,), `mirrored` (n,) bool, `iterations`, `converged`, and `pca`: a dict of
+    /// `variance` (k,), `total_variance`, `scores` (n, k), `loadings` (k, 2R).
+    fn morphometrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let result = &self.result;
+        let done = compute(py, None, |_| result.morphometrics())?;
+        let (corresponded, procrustes) = (&done.corresponded, &done.procrustes);
+        let d = PyDict::new(py);
+        d.set_item("reference", &result.shapes[corresponded.reference].name)?;
+        d.set_item(
+            "corresponded",
+            configurations_array(py, &corresponded.points)?,
+        )?;
+        let len = corresponded.indices.first().map_or(0, Vec::len);
+        let indices: Vec<i64> = corresponded
+            .indices
+            .iter()
+            .flat_map(|row| row.iter().map(|&p| i64::from(p)))
+            .collect();
+        d.set_item(
+            "indices",
+            indices
+                .into_pyarray(py)
+                .reshape([corresponded.indices.len(), len])?,
+        )?;
+        d.set_item("reflected", corresponded.reflected.clone())?;
+        d.set_item("aligned", configurations_array(py, &procrustes.aligned)?)?;
+        d.set_item("mean", points_array(py, &procrustes.mean)?)?;
+        d.set_item(
+            "centroid_sizes",
+            procrustes.centroid_sizes.clone().into_pyarray(py),
+        )?;
+        d.set_item("distances", procrustes.distances.clone().into_pyarray(py))?;
+        d.set_item("mirrored", procrustes.mirrored.clone())?;
+        d.set_item("iterations", procrustes.iterations)?;
+        d.set_item("converged", procrustes.converged)?;
+        let pca = &procrustes.pca;
+        let components = pca.variance.len();
+        let p = PyDict::new(py);
+        p.set_item("variance", pca.variance.clone().into_pyarray(py))?;
+        p.set_item("total_variance", pca.total_variance)?;
+        p.set_item("scores", matrix_array(py, &pca.scores, components)?)?;
+        p.set_item("loadings", matrix_array(py, &pca.loadings, 2 * len)?)?;
+        d.set_item("pca", p)?;
+        Ok(d)
+    }
+
     #[getter]
     fn front_end(&self) -> Option<&'static str> {
         self.result.front_end.as_ref().map(|f| f.features.name())
@@ -1318,6 +1454,8 @@ fn _contourmaps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(read_annotations, m)?)?;
+    m.add_function(wrap_pyfunction!(read_tps, m)?)?;
+    m.add_function(wrap_pyfunction!(write_tps, m)?)?;
     m.add_function(wrap_pyfunction!(resample, m)?)?;
     m.add_function(wrap_pyfunction!(curvature, m)?)?;
     m.add_function(wrap_pyfunction!(align, m)?)?;
