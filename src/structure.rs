@@ -78,6 +78,56 @@ fn median(values: &mut [f64]) -> Option<f64> {
     (!finite.is_empty()).then(|| finite[finite.len() / 2])
 }
 
+/// Each shape's curvature and normalised points, computed once, to score maps by how far
+/// they carry points to other curvatures and to another shape ([`map_distances`]).
+struct Misfits<'a> {
+    points: &'a [&'a [Point2<f64>]],
+    maps: &'a MapCollection,
+    kappa: Vec<Vec<f64>>,
+    centred: Vec<Option<Vec<(f64, f64)>>>,
+}
+
+impl<'a> Misfits<'a> {
+    fn new(points: &'a [&'a [Point2<f64>]], maps: &'a MapCollection) -> Self {
+        let kappa = points
+            .iter()
+            .map(|p| {
+                curvature(
+                    &Shape {
+                        points: p.to_vec(),
+                        perimeter: 0.0,
+                    },
+                    DEFAULT_SMOOTHING,
+                )
+            })
+            .collect();
+        let centred = points.iter().map(|p| normalised(p)).collect();
+        Misfits {
+            points,
+            maps,
+            kappa,
+            centred,
+        }
+    }
+
+    /// m_ij's mean curvature misfit and its shape misfit after the best similarity; `None`
+    /// without a map, for an empty one, or when a shape degenerates.
+    fn score(&self, i: usize, j: usize) -> Option<(f64, f64)> {
+        let image = self.maps.get(i, j)?.image();
+        if image.is_empty() {
+            return None;
+        }
+        let misfit = image
+            .iter()
+            .zip(&self.kappa[i])
+            .map(|(&q, k)| (k - self.kappa[j][q as usize]).abs())
+            .sum::<f64>()
+            / image.len() as f64;
+        let shape = procrustes(self.centred[i].as_ref()?, self.points[j], image)?;
+        Some((misfit, shape))
+    }
+}
+
 /// How far apart the shapes are as their maps see them: `d[(i, j)]`, symmetric, 0 on the
 /// diagonal, from the maps m_ij and m_ji of `maps` (use the original maps: see the module
 /// docs).
@@ -107,34 +157,8 @@ fn median(values: &mut [f64]) -> Option<f64> {
 pub fn map_distances(points: &[&[Point2<f64>]], maps: &MapCollection) -> DMatrix<f64> {
     let n = points.len();
     assert_eq!(n, maps.shape_count(), "one point list per shape");
-    let kappa: Vec<Vec<f64>> = points
-        .iter()
-        .map(|p| {
-            curvature(
-                &Shape {
-                    points: p.to_vec(),
-                    perimeter: 0.0,
-                },
-                DEFAULT_SMOOTHING,
-            )
-        })
-        .collect();
-    let centred: Vec<Option<Vec<(f64, f64)>>> = points.iter().map(|p| normalised(p)).collect();
-    let score = |i: usize, j: usize| -> Option<(f64, f64)> {
-        let map = maps.get(i, j)?;
-        let image = map.image();
-        if image.is_empty() {
-            return None;
-        }
-        let misfit = image
-            .iter()
-            .zip(&kappa[i])
-            .map(|(&q, k)| (k - kappa[j][q as usize]).abs())
-            .sum::<f64>()
-            / image.len() as f64;
-        let shape = procrustes(centred[i].as_ref()?, points[j], image)?;
-        Some((misfit, shape))
-    };
+    let misfits = Misfits::new(points, maps);
+    let score = |i: usize, j: usize| misfits.score(i, j);
     let mut curv = DMatrix::from_element(n, n, f64::INFINITY);
     let mut shape = DMatrix::from_element(n, n, f64::INFINITY);
     for i in 0..n {
@@ -529,34 +553,8 @@ fn pair_scores(
     maps: &MapCollection,
     pairs: &[(usize, usize)],
 ) -> Vec<(usize, usize, f64, f64)> {
-    let kappa: Vec<Vec<f64>> = points
-        .iter()
-        .map(|p| {
-            curvature(
-                &Shape {
-                    points: p.to_vec(),
-                    perimeter: 0.0,
-                },
-                DEFAULT_SMOOTHING,
-            )
-        })
-        .collect();
-    let centred: Vec<Option<Vec<(f64, f64)>>> = points.iter().map(|p| normalised(p)).collect();
-    let score = |i: usize, j: usize| -> Option<(f64, f64)> {
-        let map = maps.get(i, j)?;
-        let image = map.image();
-        if image.is_empty() {
-            return None;
-        }
-        let misfit = image
-            .iter()
-            .zip(&kappa[i])
-            .map(|(&q, k)| (k - kappa[j][q as usize]).abs())
-            .sum::<f64>()
-            / image.len() as f64;
-        let shape = procrustes(centred[i].as_ref()?, points[j], image)?;
-        Some((misfit, shape))
-    };
+    let misfits = Misfits::new(points, maps);
+    let score = |i: usize, j: usize| misfits.score(i, j);
     pairs
         .par_iter()
         .filter_map(|&(i, j)| {
