@@ -62,7 +62,9 @@ def test_two_threads_get_the_results_of_one():
 
 
 CHILD = textwrap.dedent("""
-    import sys, time
+    import signal, sys, time
+    # A child of a background job starts with SIGINT ignored; Ctrl-C's handler, as in a terminal.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     sys.path.insert(0, {tests!r})
     import contourmaps
     from conftest import mpeg7_outlines
