@@ -12,8 +12,7 @@ use super::axes::{LABEL_SIZE, TITLE_SIZE};
 use super::canvas::Image;
 use super::matrix::MAX_NAMED;
 use super::palette::{Color, DARK_GREY, WHITE};
-use super::surface::{HAlign, Pen, Rect, Surface, TextStyle, VAlign};
-use super::svg::SvgDocument;
+use super::surface::{draw_image, draw_svg, HAlign, Pen, Rect, Surface, TextStyle, VAlign};
 use super::text;
 use nalgebra::Point2;
 
@@ -319,16 +318,16 @@ impl UsageGraph {
 
     /// The drawing as a `width` × `height` raster.
     pub fn to_image(&self, width: u32, height: u32) -> Image {
-        let mut image = Image::new(width, height);
-        self.draw(&mut image, width as f32, height as f32);
-        image
+        draw_image(width, height, |surface| {
+            self.draw(surface, width as f32, height as f32)
+        })
     }
 
     /// The drawing as an SVG document, drawn as [`UsageGraph::to_image`] draws it.
     pub fn to_svg(&self, width: u32, height: u32) -> String {
-        let mut doc = SvgDocument::new(width, height);
-        self.draw(&mut doc, width as f32, height as f32);
-        doc.finish()
+        draw_svg(width, height, |surface| {
+            self.draw(surface, width as f32, height as f32)
+        })
     }
 }
 

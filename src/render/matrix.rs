@@ -5,8 +5,7 @@
 use super::axes::{self, LABEL_SIZE, TICK_SIZE, TITLE_SIZE};
 use super::canvas::Image;
 use super::palette::{viridis, BLACK, DARK_GREY, MISSING};
-use super::surface::{HAlign, Pen, Rect, Surface, TextStyle, VAlign};
-use super::svg::SvgDocument;
+use super::surface::{draw_image, draw_svg, HAlign, Pen, Rect, Surface, TextStyle, VAlign};
 use super::text;
 use crate::PairTable;
 
@@ -326,15 +325,15 @@ impl MatrixChart {
 
     /// The chart as a `width` × `height` raster.
     pub fn to_image(&self, width: u32, height: u32) -> Image {
-        let mut image = Image::new(width, height);
-        self.draw(&mut image, width as f32, height as f32);
-        image
+        draw_image(width, height, |surface| {
+            self.draw(surface, width as f32, height as f32)
+        })
     }
 
     /// The chart as an SVG document, drawn as [`MatrixChart::to_image`] draws it.
     pub fn to_svg(&self, width: u32, height: u32) -> String {
-        let mut doc = SvgDocument::new(width, height);
-        self.draw(&mut doc, width as f32, height as f32);
-        doc.finish()
+        draw_svg(width, height, |surface| {
+            self.draw(surface, width as f32, height as f32)
+        })
     }
 }

@@ -5,8 +5,7 @@ use super::axes::{self, AxisLabels, Frame, LegendEntry, LABEL_SIZE, TITLE_SIZE};
 use super::canvas::Image;
 use super::outline::Placement;
 use super::palette::{Color, BLACK, WHITE};
-use super::surface::{HAlign, Pen, Rect, Surface, TextStyle, VAlign};
-use super::svg::SvgDocument;
+use super::surface::{draw_image, draw_svg, HAlign, Pen, Rect, Surface, TextStyle, VAlign};
 use super::text;
 use nalgebra::Point2;
 
@@ -133,16 +132,16 @@ impl OutlinesChart {
 
     /// The chart as a `width` × `height` raster.
     pub fn to_image(&self, width: u32, height: u32) -> Image {
-        let mut image = Image::new(width, height);
-        self.draw(&mut image, Rect::new(0.0, 0.0, width as f32, height as f32));
-        image
+        draw_image(width, height, |surface| {
+            self.draw(surface, Rect::new(0.0, 0.0, width as f32, height as f32))
+        })
     }
 
     /// The chart as an SVG document, as [`OutlinesChart::to_image`] draws it.
     pub fn to_svg(&self, width: u32, height: u32) -> String {
-        let mut doc = SvgDocument::new(width, height);
-        self.draw(&mut doc, Rect::new(0.0, 0.0, width as f32, height as f32));
-        doc.finish()
+        draw_svg(width, height, |surface| {
+            self.draw(surface, Rect::new(0.0, 0.0, width as f32, height as f32))
+        })
     }
 }
 
@@ -347,16 +346,16 @@ impl ScatterChart {
 
     /// The chart as a `width` × `height` raster.
     pub fn to_image(&self, width: u32, height: u32) -> Image {
-        let mut image = Image::new(width, height);
-        self.draw(&mut image, Rect::new(0.0, 0.0, width as f32, height as f32));
-        image
+        draw_image(width, height, |surface| {
+            self.draw(surface, Rect::new(0.0, 0.0, width as f32, height as f32))
+        })
     }
 
     /// The chart as an SVG document, as [`ScatterChart::to_image`] draws it.
     pub fn to_svg(&self, width: u32, height: u32) -> String {
-        let mut doc = SvgDocument::new(width, height);
-        self.draw(&mut doc, Rect::new(0.0, 0.0, width as f32, height as f32));
-        doc.finish()
+        draw_svg(width, height, |surface| {
+            self.draw(surface, Rect::new(0.0, 0.0, width as f32, height as f32))
+        })
     }
 }
 

@@ -188,3 +188,22 @@ pub trait Surface {
     /// Draws one line of `text` anchored at `at`.
     fn text(&mut self, at: (f32, f32), text: &str, style: TextStyle);
 }
+
+/// A `width` × `height` raster drawn by `draw`: each chart's `to_image`, from the routine that
+/// also draws its SVG.
+pub(crate) fn draw_image(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&mut dyn Surface),
+) -> super::Image {
+    let mut image = super::Image::new(width, height);
+    draw(&mut image);
+    image
+}
+
+/// A `width` × `height` SVG document drawn by `draw`: each chart's `to_svg`.
+pub(crate) fn draw_svg(width: u32, height: u32, draw: impl FnOnce(&mut dyn Surface)) -> String {
+    let mut doc = super::SvgDocument::new(width, height);
+    draw(&mut doc);
+    doc.finish()
+}
