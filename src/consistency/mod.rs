@@ -330,9 +330,28 @@ impl Improvement {
         let Some(trees) = &self.completion else {
             return expanded;
         };
+        let rows = self.off_graph_rows(trees, |tree, j| {
+            let path = tree.path(j);
+            (!path.is_empty()).then(|| expand(&path, &expanded))
+        });
+        for (i, row) in rows.into_iter().enumerate() {
+            for (j, path) in row {
+                expanded.insert(i, j, path);
+            }
+        }
+        expanded
+    }
+
+    /// For each source shape i (one row each, in parallel), `each(tree, j)` for every target j
+    /// without a map of M̂, from i's whole shortest-path tree in `trees`; `None` leaves j out.
+    fn off_graph_rows<T: Send>(
+        &self,
+        trees: &PathTrees,
+        each: impl Fn(&paths::Tree, usize) -> Option<T> + Sync,
+    ) -> Vec<Vec<(usize, T)>> {
         let n = self.maps.shape_count();
         let table = self.maps.table();
-        let rows: Vec<Vec<(usize, Vec<usize>)>> = (0..n)
+        (0..n)
             .into_par_iter()
             .map_init(
                 || trees.searcher(),
@@ -340,20 +359,11 @@ impl Improvement {
                     let tree = searcher.tree(i);
                     (0..n)
                         .filter(|&j| j != i && !table.contains(i, j))
-                        .filter_map(|j| {
-                            let path = tree.path(j);
-                            (!path.is_empty()).then(|| (j, expand(&path, &expanded)))
-                        })
+                        .filter_map(|j| each(&tree, j).map(|value| (j, value)))
                         .collect()
                 },
             )
-            .collect();
-        for (i, row) in rows.into_iter().enumerate() {
-            for (j, path) in row {
-                expanded.insert(i, j, path);
-            }
-        }
-        expanded
+            .collect()
     }
 
     /// The final map from `i` to `j` (`i ≠ j`): M̂'s own, or, for a pair without one, the
@@ -385,21 +395,7 @@ impl Improvement {
         let Some(trees) = &self.completion else {
             return Ok(self.maps.clone());
         };
-        let n = self.maps.shape_count();
-        let table = self.maps.table();
-        let rows: Vec<Vec<(usize, Result<ContourMap>)>> = (0..n)
-            .into_par_iter()
-            .map_init(
-                || trees.searcher(),
-                |searcher, i| {
-                    let tree = searcher.tree(i);
-                    (0..n)
-                        .filter(|&j| j != i && !table.contains(i, j))
-                        .map(|j| (j, tree.compose(&self.maps, j)))
-                        .collect()
-                },
-            )
-            .collect();
+        let rows = self.off_graph_rows(trees, |tree, j| Some(tree.compose(&self.maps, j)));
         let mut complete = self.maps.clone();
         for (i, row) in rows.into_iter().enumerate() {
             for (j, map) in row {
