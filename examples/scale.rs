@@ -376,7 +376,7 @@ fn scale_warped(
     assert!(composed > 0 || rerouted.is_empty());
     let start = Instant::now();
     let usage_s = repeat.then(|| {
-        let usage = result.improvement.usage();
+        let (usage, _) = result.usage();
         assert_eq!(usage.len(), result.improvement.maps.len());
         format!("{:.1}", start.elapsed().as_secs_f64())
     });

@@ -38,6 +38,12 @@ pub struct AlignOptions {
     /// Default value: [`Features::Auto`] (the paper's curvature unless another front end's
     /// maps are clearly better explained by a smooth warp of the plane).
     pub features: Features,
+    /// Under [`Features::Auto`], the most pairs the candidates are scored on: past it, on a
+    /// fixed random sample of this many ([`crate::auto_sample`]), the other pairs aligned
+    /// with the chosen front end only. At least 1.
+    ///
+    /// Default value: [`crate::AUTO_SAMPLE`] (20,000).
+    pub auto_sample: usize,
     /// DTW step penalty λ, in the signal's units (curvature · perimeter / 2π): every cell of
     /// a warping path costs λ more, λ/2 per non-diagonal step (see [`crate::dtw`]). 0 is the
     /// paper's plain DTW.
@@ -76,6 +82,7 @@ impl Default for AlignOptions {
             points: 256,
             smoothing: crate::curvature::DEFAULT_SMOOTHING,
             features: Features::default(),
+            auto_sample: crate::AUTO_SAMPLE,
             step_penalty: DEFAULT_STEP_PENALTY,
             reflections: false,
             anchors: Vec::new(),
@@ -101,6 +108,12 @@ impl AlignOptions {
     /// Sets [`AlignOptions::features`].
     pub fn with_features(mut self, value: Features) -> Self {
         self.features = value;
+        self
+    }
+
+    /// Sets [`AlignOptions::auto_sample`].
+    pub fn with_auto_sample(mut self, value: usize) -> Self {
+        self.auto_sample = value;
         self
     }
 
@@ -137,8 +150,8 @@ impl AlignOptions {
     /// Checks the values are usable.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], a
-    /// negative or infinite step penalty, an anchor name that is empty, holds a comma or is
+    /// [`Error::InvalidOption`] for points outside 8..=8192, a smoothing outside [0, 0.25], an
+    /// auto sample of 0 pairs, a negative or infinite step penalty, an anchor name that is empty, holds a comma or is
     /// given twice, anchors under [`Refine::Elastic`] (the refinement would move them), or
     /// elastic settings that fail [`ElasticOptions::validate`].
     pub fn validate(&self) -> Result<()> {
@@ -163,6 +176,12 @@ impl AlignOptions {
             return Err(Error::InvalidOption {
                 option: "AlignOptions::points",
                 reason: format!("{} is outside {MIN_POINTS}..={MAX_POINTS}", self.points),
+            });
+        }
+        if self.auto_sample == 0 {
+            return Err(Error::InvalidOption {
+                option: "AlignOptions::auto_sample",
+                reason: "0 pairs cannot score a front end".to_string(),
             });
         }
         if !(self.step_penalty.is_finite() && self.step_penalty >= 0.0) {

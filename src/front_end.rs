@@ -38,6 +38,10 @@ pub struct FrontEnd {
     /// rigid motion, which every warp explains), so it does not decide alone: curvature, the
     /// paper's front end, is kept. 0 when the front end was given.
     pub self_ambiguous: f64,
+    /// Under [`Features::Auto`], how many pairs the candidates were scored on: every pair
+    /// aligned, up to [`crate::AUTO_SAMPLE`]; a fixed random sample of that many
+    /// past it. 0 when the front end was given.
+    pub scored_pairs: usize,
 }
 
 /// The share of self-ambiguous shapes ([`FrontEnd::self_ambiguous`]) from which

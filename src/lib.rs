@@ -118,9 +118,10 @@ pub use morphometrics::{
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;
 pub use pipeline::{
-    accuracy_sample, compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps,
-    shapes_from_points, AccuracyPairs, Comparison, Matching, Prepared, PreparedShape, RunOptions,
-    RunResult, Timings, ACCURACY_SAMPLE, DEFAULT_COMPLETE_LIMIT,
+    accuracy_sample, auto_sample, compare, match_pairs, neighbor_pairs, prepare, run, run_on_maps,
+    shapes_from_points, usage_sample, AccuracyPairs, Comparison, Matching, Prepared, PreparedShape,
+    RunOptions, RunResult, Timings, UsageSources, ACCURACY_SAMPLE, AUTO_SAMPLE,
+    DEFAULT_COMPLETE_LIMIT, USAGE_SAMPLE,
 };
 pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};

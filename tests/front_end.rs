@@ -141,3 +141,51 @@ fn auto_keeps_exactly_the_chosen_front_ends_maps() {
     assert_eq!(result.front_end, Some(front_end));
     assert_eq!(result.initial, direct.maps);
 }
+
+#[test]
+fn auto_scored_on_a_sample_keeps_the_maps_of_every_pair() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/airplanes");
+    let collection = load_collection(&dir, &LoadOptions::default()).expect("data/airplanes loads");
+    let options = quick_options().with_auto_sample(60);
+    let mut shapes = prepare(&collection, &options).shapes;
+    let pairs = all_pairs(shapes.len());
+    assert!(pairs.len() > 60);
+    let sampled = match_pairs(&mut shapes, &pairs, &options, &NoProgress).unwrap();
+    assert_eq!(sampled.front_end.scored_pairs, 60);
+    // Every pair has its map, as the chosen front end aligns it on its own.
+    let given = options.clone().with_features(sampled.front_end.features);
+    let mut shapes = prepare(&collection, &given).shapes;
+    let direct = match_pairs(&mut shapes, &pairs, &given, &NoProgress).unwrap();
+    assert_eq!(direct.front_end.scored_pairs, 0);
+    assert_eq!(
+        (&sampled.maps, &sampled.costs),
+        (&direct.maps, &direct.costs)
+    );
+    // The sample is fixed, and its scores are of its own maps only.
+    let (sample, rest) = contourmaps::auto_sample(&pairs, 60);
+    assert_eq!((sample.len(), rest.len()), (60, pairs.len() - 60));
+    assert_eq!(contourmaps::auto_sample(&pairs, 60).0, sample);
+    let points: Vec<&[Point2<f64>]> = shapes.iter().map(|s| s.shape.points.as_slice()).collect();
+    let mut sample_maps = MapCollection::new(direct.maps.sizes().to_vec());
+    for &(i, j) in &sample {
+        for (a, b) in [(i, j), (j, i)] {
+            let map = direct.maps.get(a, b).expect("a map").clone();
+            sample_maps.insert(a, b, map).expect("fits");
+        }
+    }
+    let chosen = sampled
+        .front_end
+        .candidates
+        .iter()
+        .find(|c| c.features == sampled.front_end.features)
+        .expect("the choice was scored");
+    assert_eq!(chosen.residual, mean_warp_residual(&points, &sample_maps));
+    // Past the whole set, nothing is sampled.
+    let mut shapes = prepare(&collection, &quick_options()).shapes;
+    let whole = match_pairs(&mut shapes, &pairs, &quick_options(), &NoProgress).unwrap();
+    assert_eq!(whole.front_end.scored_pairs, pairs.len());
+    assert!(AlignOptions::default()
+        .with_auto_sample(0)
+        .validate()
+        .is_err());
+}

@@ -83,8 +83,20 @@ fn a_bad_map_in_a_sparse_graph_is_repaired_and_every_pair_completed() {
 /// Usage as the paper defines it, counted from every final map's expanded path: for each
 /// original map, the final maps whose path runs through it (once each).
 fn usage_from_paths(result: &contourmaps::Improvement) -> contourmaps::PairTable<usize> {
+    let n = result.maps.shape_count();
+    usage_from_paths_of(result, &(0..n).collect::<Vec<_>>())
+}
+
+/// [`usage_from_paths`] over the final maps from `sources` only (a source listed twice counts
+/// twice).
+fn usage_from_paths_of(
+    result: &contourmaps::Improvement,
+    sources: &[usize],
+) -> contourmaps::PairTable<usize> {
     let mut uses = result.maps.table().map(|_, _| 0usize);
-    for (_, path) in result.expanded_paths().iter() {
+    let expanded = result.expanded_paths();
+    let paths = sources.iter().flat_map(|&i| expanded.row(i));
+    for (_, path) in paths {
         let mut edges: Vec<(usize, usize)> = path.windows(2).map(|e| (e[0], e[1])).collect();
         edges.sort_unstable();
         edges.dedup();
@@ -115,7 +127,25 @@ fn usage_counted_per_tree_equals_usage_counted_per_path() {
         let result = improve(&maps, &metrics, None, &options, &NoProgress).unwrap();
         assert!(result.iterations[0].maps_changed > 0);
         assert_eq!(result.usage(), usage_from_paths(&result));
+        // Counted over some sources only, as a sampled usage.csv is.
+        for sources in [
+            vec![3],
+            vec![0, 5, 13],
+            vec![2, 2, 7],
+            contourmaps::usage_sample(n, 4),
+        ] {
+            assert_eq!(
+                result.usage_from(&sources),
+                usage_from_paths_of(&result, &sources),
+                "{sources:?}"
+            );
+        }
     }
+    let sample = contourmaps::usage_sample(1000, 50);
+    assert_eq!(sample.len(), 50);
+    assert!(sample.windows(2).all(|w| w[0] < w[1]) && sample[49] < 1000);
+    assert_eq!(contourmaps::usage_sample(1000, 50), sample);
+    assert_eq!(contourmaps::usage_sample(5, 9), vec![0, 1, 2, 3, 4]);
     // A complete collection: only M̂'s own maps.
     let mut complete = MapCollection::new(vec![POINTS; 6]);
     for i in 0..6 {

@@ -1291,6 +1291,7 @@ fn choose_front_end(
         features: choose_of(&scores, self_ambiguous),
         candidates: scores,
         self_ambiguous,
+        scored_pairs: pairs.len(),
     };
     Ok((
         front_end.features.name(),

@@ -5,6 +5,7 @@
 //! shape, so maps from any method can be improved.
 
 mod baselines;
+mod by_shape;
 pub mod consensus;
 pub mod cycles;
 pub mod lp;
@@ -514,6 +515,13 @@ impl Improvement {
     /// edge nearest the source that uses it): O(n · (E log E + n · edge expansion)) time and
     /// O(E) memory per thread, no path of a pair outside the graph written out.
     pub fn usage(&self) -> PairTable<usize> {
+        let n = self.maps.shape_count();
+        self.usage_from(&(0..n).collect::<Vec<_>>())
+    }
+
+    /// [`Improvement::usage`] counted over the final maps from the shapes `sources` only (a
+    /// shape listed twice counts twice): for a sparse graph, one whole search per source.
+    pub fn usage_from(&self, sources: &[usize]) -> PairTable<usize> {
         let graph = self.graph_paths();
         let n = self.maps.shape_count();
         // The original maps, numbered in row-major order, and each map of M̂'s expansion into
@@ -533,11 +541,11 @@ impl Improvement {
                 .collect()
         });
         let m = next as usize;
-        let counts = (0..n)
-            .into_par_iter()
+        let counts = sources
+            .par_iter()
             .fold(
                 || UsageCount::new(n, m, self.completion.as_ref()),
-                |mut count, i| {
+                |mut count, &i| {
                     count.source(i, &lists);
                     count
                 },

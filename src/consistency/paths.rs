@@ -8,6 +8,7 @@
 //! shortest-path tree from the question's source would run, stopped once the asked targets are
 //! settled.
 
+use super::by_shape::ByShape;
 use crate::{ContourMap, Error, MapCollection, PairTable, Result};
 use std::collections::{BTreeSet, VecDeque};
 use std::ops::Bound::{Excluded, Included, Unbounded};
@@ -286,10 +287,14 @@ pub struct Searcher<'a> {
     by_length: BTreeSet<(u64, u32)>,
     /// The window by (edges, shape).
     by_hops: BTreeSet<(u32, u32)>,
+    /// The frontier shapes (by length, shape) that are apart from the one before them (see
+    /// `select`): the first of them ends the cluster.
+    breaks: BTreeSet<(u64, u32)>,
+    /// The frontier by shape number, for the scan over a general cluster.
+    by_shape: ByShape,
     /// The window's bound: the shortest frontier length plus the tolerance, as of the last
     /// selection (it never decreases: nothing is reached shorter than the shape last settled).
     bound: f64,
-    cluster: Vec<u32>,
 }
 
 impl<'a> Searcher<'a> {
@@ -307,8 +312,9 @@ impl<'a> Searcher<'a> {
             settled: Vec::new(),
             by_length: BTreeSet::new(),
             by_hops: BTreeSet::new(),
+            breaks: BTreeSet::new(),
+            by_shape: ByShape::new(n),
             bound: f64::NEG_INFINITY,
-            cluster: Vec::new(),
         }
     }
 
@@ -322,6 +328,7 @@ impl<'a> Searcher<'a> {
     fn reset(&mut self) {
         for &v in &self.touched {
             let v = v as usize;
+            self.by_shape.clear(v);
             self.length[v] = f64::INFINITY;
             self.hops[v] = u32::MAX;
             self.predecessor[v] = NONE;
@@ -333,6 +340,7 @@ impl<'a> Searcher<'a> {
         self.settled.clear();
         self.by_length.clear();
         self.by_hops.clear();
+        self.breaks.clear();
         self.bound = f64::NEG_INFINITY;
     }
 
@@ -342,10 +350,47 @@ impl<'a> Searcher<'a> {
         }
     }
 
+    /// Lengths `e` and `top` of consecutive frontier shapes (`e` after `top`) that end a
+    /// cluster between them: each shape up to `top` is better than `e`, and `e` better than
+    /// none of them (both as the floating-point expressions of *better*).
+    fn apart(&self, e: f64, top: f64) -> bool {
+        let tolerance = self.trees.tolerance;
+        e > top + tolerance && e - tolerance > top
+    }
+
+    /// Marks the frontier entry `entry` as a break or not, after `before` in length order.
+    fn mark(&mut self, entry: (u64, u32), before: Option<(u64, u32)>) {
+        let length = |(_, v): (u64, u32)| self.length[v as usize];
+        if before.is_some_and(|b| self.apart(length(entry), length(b))) {
+            self.breaks.insert(entry);
+        } else {
+            self.breaks.remove(&entry);
+        }
+    }
+
+    /// The frontier entries before and after `entry` in length order.
+    fn around(&self, entry: (u64, u32)) -> (Option<(u64, u32)>, Option<(u64, u32)>) {
+        let before = self.by_length.range(..entry).next_back().copied();
+        let after = self
+            .by_length
+            .range((Excluded(entry), Unbounded))
+            .next()
+            .copied();
+        (before, after)
+    }
+
     /// Takes `v` off the frontier (and the window).
     fn unlink(&mut self, v: usize) {
         if self.length[v].is_finite() {
-            self.by_length.remove(&(key(self.length[v]), v as u32));
+            let entry = (key(self.length[v]), v as u32);
+            if self.by_length.remove(&entry) {
+                self.breaks.remove(&entry);
+                self.by_shape.clear(v);
+                let (before, after) = self.around(entry);
+                if let Some(after) = after {
+                    self.mark(after, before);
+                }
+            }
         }
         if self.windowed[v] {
             self.by_hops.remove(&(self.hops[v], v as u32));
@@ -357,7 +402,14 @@ impl<'a> Searcher<'a> {
     fn link(&mut self, v: usize, l: f64, h: u32) {
         self.length[v] = l;
         self.hops[v] = h;
-        self.by_length.insert((key(l), v as u32));
+        let entry = (key(l), v as u32);
+        self.by_length.insert(entry);
+        self.by_shape.set(v, l, h);
+        let (before, after) = self.around(entry);
+        self.mark(entry, before);
+        if let Some(after) = after {
+            self.mark(after, Some(entry));
+        }
         if l <= self.bound {
             self.by_hops.insert((h, v as u32));
             self.windowed[v] = true;
@@ -399,34 +451,32 @@ impl<'a> Searcher<'a> {
             .range((Excluded((key(bound), u32::MAX)), Unbounded))
             .next()
             .map(|&(_, v)| self.length[v as usize]);
-        let apart = |e: f64, top: f64| e > top + tolerance && e - tolerance > top;
-        let narrow = shortest >= top - tolerance && next.is_none_or(|e| apart(e, top));
+        let narrow = shortest >= top - tolerance && next.is_none_or(|e| self.apart(e, top));
         if narrow {
             let &(_, u) = self.by_hops.first().expect("the window is not empty");
             return Some(u as usize);
         }
         // The general cluster: every frontier shape chained to the shortest by gaps within the
-        // tolerance, scanned in shape order.
-        let mut cluster = std::mem::take(&mut self.cluster);
-        cluster.clear();
-        let mut top = shortest;
-        for &(_, v) in &self.by_length {
-            let l = self.length[v as usize];
-            if !cluster.is_empty() && apart(l, top) {
-                break;
-            }
-            cluster.push(v);
-            top = l;
+        // tolerance, up to the first break; its lengths are those up to the last before it.
+        let top = match self.breaks.first() {
+            Some(&entry) => self.by_length.range(..entry).next_back(),
+            None => self.by_length.last(),
         }
-        cluster.sort_unstable();
-        let mut u = cluster[0] as usize;
-        for &v in &cluster[1..] {
-            let v = v as usize;
-            if self.better(self.length[v], self.hops[v], self.length[u], self.hops[u]) {
-                u = v;
-            }
+        .map(|&(_, v)| self.length[v as usize])
+        .expect("the frontier is not empty");
+        // The scan over the cluster in shape order, from one replacement to the next.
+        let mut u = self
+            .by_shape
+            .first_within(0, top)
+            .expect("the shortest is in the cluster");
+        while let Some(v) = self.by_shape.first_better(
+            u,
+            self.length[u] - tolerance,
+            (self.length[u] + tolerance).min(top),
+            self.hops[u],
+        ) {
+            u = v;
         }
-        self.cluster = cluster;
         Some(u)
     }
 

@@ -54,7 +54,7 @@ pub fn iterations_table(result: &RunResult) -> Table {
 /// `usage.csv` (how many final maps use each original map, the paper's Fig. 7c) and
 /// `usage.dot`, the GraphViz graph of the 2n most used.
 pub(super) fn write_usage(result: &RunResult, names: &[String], staging: &Staging) -> Result<()> {
-    let uses = result.improvement.usage();
+    let (uses, _) = result.usage();
     let rows = uses
         .iter()
         .map(|((i, j), u)| vec![names[i].clone(), names[j].clone(), u.to_string()]);

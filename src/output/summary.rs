@@ -2,7 +2,7 @@
 
 use super::{stats, Staging};
 use crate::eval::{Accuracy, Stats};
-use crate::pipeline::{AccuracyPairs, RunResult};
+use crate::pipeline::{AccuracyPairs, RunResult, UsageSources};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::time::Instant;
@@ -40,6 +40,10 @@ struct Summary<'a> {
     /// Which ordered pairs the final errors are over: `"all"`, or `{"sampled": K}` for a fixed
     /// random sample of K pairs when a sparse graph's final maps are not all materialised.
     accuracy_pairs: serde_json::Value,
+    /// Which source shapes `usage.csv` counts the final maps of: `"all"`, or `{"sampled": K}`
+    /// for a fixed random sample of K sources past [`crate::USAGE_SAMPLE`] shapes of a sparse
+    /// graph (the counts scaled by n / K).
+    usage_sources: serde_json::Value,
     /// For a sparse graph, the absolute path-length tolerance its final paths were found
     /// under (`ImproveOptions::path_tolerance` × the largest edge cost of `graph_costs.csv`).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -157,6 +161,10 @@ pub fn summary_json(
             AccuracyPairs::All => serde_json::json!("all"),
             AccuracyPairs::Sampled(k) => serde_json::json!({ "sampled": k }),
         },
+        usage_sources: match result.usage_sources() {
+            UsageSources::All => serde_json::json!("all"),
+            UsageSources::Sampled(k) => serde_json::json!({ "sampled": k }),
+        },
         path_tolerance: improvement.completion.as_ref().map(|t| t.tolerance()),
         refined_pairs: result
             .refined
@@ -191,6 +199,7 @@ pub fn summary_json(
                 serde_json::json!({
                     "features": f.features.name(),
                     "self_ambiguous": f.self_ambiguous,
+                    "scored_pairs": f.scored_pairs,
                     "candidates": f.candidates.iter().map(|c| serde_json::json!({
                         "features": c.features.name(),
                         "warp_residual": c.residual,

@@ -54,10 +54,12 @@ pub struct Matching {
 /// ([`crate::dtw::align_pairs_anchored`]), under every front end tried.
 ///
 /// With a given [`AlignOptions::features`] the shapes' own signals are aligned. Under
-/// [`Features::Auto`] the pairs are aligned once per candidate of [`Features::CANDIDATES`]
-/// (the signals computed from the shapes), each candidate's maps are scored by their mean warp
-/// residual ([`crate::front_end::warp_residual`]), the choice rule ([`crate::front_end`]) picks the one
-/// whose maps are returned, and the shapes take that front end's signals. Under
+/// [`Features::Auto`] the pairs (up to [`AlignOptions::auto_sample`] of them; past that, a
+/// fixed random sample of that many) are aligned once per candidate of
+/// [`Features::CANDIDATES`] (the signals computed from the shapes), each candidate's maps are
+/// scored by their mean warp residual ([`crate::front_end::warp_residual`]), the choice rule
+/// ([`crate::front_end`]) picks one, the pairs left out of the sample are aligned with it,
+/// and the shapes take that front end's signals. Under
 /// [`Refine::Elastic`] the chosen maps are then refined ([`refine_pairs`] with
 /// [`AlignOptions::elastic`]): the front end is chosen on the DTW maps.
 ///
@@ -70,7 +72,8 @@ pub struct Matching {
 /// pairs).
 ///
 /// # Complexity
-/// One cyclic alignment per pair and candidate ([`crate::dtw::align_cyclic`]), plus
+/// One cyclic alignment per scored pair and candidate and per other pair
+/// ([`crate::dtw::align_cyclic`]), plus
 /// O(pairs · N) for the scores, plus one [`crate::refine_pair`] per pair under
 /// [`Refine::Elastic`]. The result does not depend on the number of threads.
 pub fn match_pairs(
@@ -92,11 +95,24 @@ pub fn match_pairs(
         Features::Auto => &Features::CANDIDATES,
         _ => &[],
     };
+    let (scored_pairs, rest) = if candidates.is_empty() {
+        (Vec::new(), pairs.to_vec())
+    } else {
+        auto_sample(pairs, options.auto_sample)
+    };
     let what = match candidates.len() {
         0 => format!("pairwise DTW ({} pairs)", pairs.len()),
-        c => format!("pairwise DTW ({c} front ends × {} pairs)", pairs.len()),
+        c if rest.is_empty() => format!("pairwise DTW ({c} front ends × {} pairs)", pairs.len()),
+        c => format!(
+            "pairwise DTW ({c} front ends × {} pairs, then {} pairs)",
+            scored_pairs.len(),
+            rest.len()
+        ),
     };
-    progress.start(&what, (pairs.len() * candidates.len().max(1)) as u64);
+    progress.start(
+        &what,
+        (scored_pairs.len() * candidates.len() + rest.len()) as u64,
+    );
     let matching = if candidates.is_empty() {
         let signals: Vec<&Signal> = shapes.iter().map(|s| &s.signal).collect();
         let PairwiseMaps { maps, costs } =
@@ -113,6 +129,7 @@ pub fn match_pairs(
                 features: options.features,
                 candidates: Vec::new(),
                 self_ambiguous: 0.0,
+                scored_pairs: 0,
             },
             elastic_costs: None,
             refined: None,
@@ -127,7 +144,7 @@ pub fn match_pairs(
                 .map(|s| Signal::of(&s.shape, features, options.smoothing))
                 .collect();
             let borrowed: Vec<&Signal> = signals.iter().collect();
-            let maps = align_signals(&borrowed, anchors, pairs, options, progress)
+            let maps = align_signals(&borrowed, anchors, &scored_pairs, options, progress)
                 .map_err(|e| order_error(shapes, options, e))?;
             if progress.cancelled() {
                 progress.finish();
@@ -143,7 +160,22 @@ pub fn match_pairs(
         let self_ambiguous = self_ambiguous_share(&curvature, pairs, options.step_penalty);
         let chosen = choose_front_end(&scores, self_ambiguous);
         let at = scores.iter().position(|c| c.features == chosen);
-        let (_, maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
+        let (_, mut maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
+        if !rest.is_empty() {
+            let borrowed: Vec<&Signal> = signals.iter().collect();
+            let others = align_signals(&borrowed, anchors, &rest, options, progress)
+                .map_err(|e| order_error(shapes, options, e))?;
+            if progress.cancelled() {
+                progress.finish();
+                return Err(Error::Cancelled);
+            }
+            for ((i, j), map) in others.maps.table().iter() {
+                maps.maps.insert(i, j, map.clone())?;
+            }
+            for ((i, j), &cost) in others.costs.iter() {
+                maps.costs.insert(i, j, cost);
+            }
+        }
         for (shape, signal) in shapes.iter_mut().zip(signals) {
             shape.signal = signal;
         }
@@ -154,6 +186,7 @@ pub fn match_pairs(
                 features: chosen,
                 candidates: scores,
                 self_ambiguous,
+                scored_pairs: scored_pairs.len(),
             },
             elastic_costs: None,
             refined: None,
@@ -164,6 +197,40 @@ pub fn match_pairs(
         Refine::None => matching,
         Refine::Elastic => refine(shapes, matching, options, progress),
     })
+}
+
+/// The default [`AlignOptions::auto_sample`]: past this many pairs, [`Features::Auto`] scores
+/// its candidates on the maps of a fixed random sample of this many pairs ([`auto_sample`])
+/// and aligns the others with the chosen front end only, instead of every pair under every
+/// candidate: at 140,000 pairs (10,400
+/// shapes, `--neighbors 20`) that is 200,000 alignments instead of 420,000. A mean warp
+/// residual over 20,000 maps is already far steadier than the 15% margin
+/// ([`crate::front_end::SWITCH_MARGIN`]) it is compared with.
+pub const AUTO_SAMPLE: usize = 20_000;
+
+/// `pairs` split into a fixed random sample of `count` of them, drawn from a seed (the same
+/// sample on every run of the same pairs), and the others, each in the order of `pairs`; all
+/// in the sample when there are at most `count`.
+pub fn auto_sample(
+    pairs: &[(usize, usize)],
+    count: usize,
+) -> (Vec<(usize, usize)>, Vec<(usize, usize)>) {
+    if pairs.len() <= count {
+        return (pairs.to_vec(), Vec::new());
+    }
+    let mut state = 0xF0E7_A570_5A3E_u64 ^ pairs.len() as u64;
+    let mut chosen = vec![false; pairs.len()];
+    let mut left = count;
+    while left > 0 {
+        let k = (super::splitmix64(&mut state) % pairs.len() as u64) as usize;
+        if !chosen[k] {
+            chosen[k] = true;
+            left -= 1;
+        }
+    }
+    let (sample, rest): (Vec<_>, Vec<_>) = pairs.iter().zip(&chosen).partition(|(_, &c)| c);
+    let strip = |v: Vec<(&(usize, usize), &bool)>| v.into_iter().map(|(&p, _)| p).collect();
+    (strip(sample), strip(rest))
 }
 
 /// The elastic refinement of a matching's maps.

@@ -3,7 +3,7 @@
 mod matching;
 mod shapes;
 
-pub use matching::{match_pairs, neighbor_pairs, Matching};
+pub use matching::{auto_sample, match_pairs, neighbor_pairs, Matching, AUTO_SAMPLE};
 pub use shapes::{prepare, shapes_from_points, Prepared, PreparedShape};
 
 use crate::consistency::paths::Tree;
@@ -69,6 +69,45 @@ pub const DEFAULT_COMPLETE_LIMIT: usize = 1 << 27;
 /// 0.005.
 pub const ACCURACY_SAMPLE: usize = 10_000;
 
+/// Past this many shapes, a sparse graph's `usage.csv` is estimated from the final maps of a
+/// fixed random sample of this many source shapes ([`RunResult::usage`]), since the exact
+/// counts take one whole search of the graph per shape, n · E log E in all. Each map's
+/// estimate is its count over the sample's final maps times n / 2,000, rounded.
+pub const USAGE_SAMPLE: usize = 2_000;
+
+/// Which source shapes a run's `usage.csv` counts the final maps of ([`RunResult::usage`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UsageSources {
+    /// Every shape: the exact counts.
+    All,
+    /// A fixed random sample of this many shapes ([`usage_sample`]), the counts scaled by
+    /// n over it.
+    Sampled(usize),
+}
+
+/// `count` distinct shapes among `n`, drawn at random from a fixed seed (the same shapes on
+/// every run of the same number of shapes), in increasing order; all when `count` ≥ n.
+pub fn usage_sample(n: usize, count: usize) -> Vec<usize> {
+    if count >= n {
+        return (0..n).collect();
+    }
+    let mut state = 0x05A6_E5A3_F1E5_u64 ^ n as u64;
+    let mut chosen = std::collections::BTreeSet::new();
+    while chosen.len() < count {
+        chosen.insert((splitmix64(&mut state) % n as u64) as usize);
+    }
+    chosen.into_iter().collect()
+}
+
+/// The next number of the splitmix64 stream at `state`.
+pub(crate) fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 /// Which final maps the last accuracy table of a run covers ([`RunResult::final_accuracy`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AccuracyPairs {
@@ -92,13 +131,7 @@ pub fn accuracy_sample(n: usize, count: usize) -> Vec<(usize, usize)> {
             .collect();
     }
     let mut state = 0x5EED_0FC0_2700_u64 ^ n as u64;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
+    let mut next = move || splitmix64(&mut state);
     let mut chosen = std::collections::BTreeSet::new();
     while chosen.len() < count {
         // A pair index in [0, n(n − 1)): source, then the target among the other n − 1.
@@ -279,6 +312,37 @@ impl RunResult {
         self.sampled_accuracy
             .as_ref()
             .unwrap_or_else(|| self.accuracy.last().expect("at least M⁰ is evaluated"))
+    }
+
+    /// How many final maps use each original map (`usage.csv`, the paper's Fig. 7c), and
+    /// which sources that counts: the exact counts ([`Improvement::usage`]) for a complete
+    /// graph, or a sparse one of at most [`USAGE_SAMPLE`] shapes; past that, estimated from
+    /// the final maps of [`usage_sample`]'s sources, scaled by n over their number.
+    ///
+    /// # Complexity
+    /// A sparse graph's exact counts take one whole search per shape; the estimate one per
+    /// sampled source: O(min(n, [`USAGE_SAMPLE`]) · E log E) in all.
+    pub fn usage(&self) -> (PairTable<usize>, UsageSources) {
+        let n = self.shapes.len();
+        match self.usage_sources() {
+            UsageSources::All => (self.improvement.usage(), UsageSources::All),
+            UsageSources::Sampled(k) => {
+                let counts = self
+                    .improvement
+                    .usage_from(&usage_sample(n, k))
+                    .map(|_, &count| (count * n + k / 2) / k);
+                (counts, UsageSources::Sampled(k))
+            }
+        }
+    }
+
+    /// Which sources [`RunResult::usage`] counts, without counting.
+    pub fn usage_sources(&self) -> UsageSources {
+        if self.improvement.completion.is_none() || self.shapes.len() <= USAGE_SAMPLE {
+            UsageSources::All
+        } else {
+            UsageSources::Sampled(USAGE_SAMPLE)
+        }
     }
 
     /// True when any shape has labels or landmarks.

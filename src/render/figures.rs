@@ -281,7 +281,7 @@ fn lp_costs(result: &RunResult) -> Option<(&'static str, Figure)> {
 
 /// How many final maps use each original map (paper Fig. 7c).
 fn usage_matrix(result: &RunResult) -> Figure {
-    let usage = result.improvement.usage();
+    let (usage, _) = result.usage();
     let chart = MatrixChart::new(
         "Uses of each original map by the final maps (cf. paper Fig. 7c)",
         result.names(),
@@ -298,7 +298,7 @@ fn usage_matrix(result: &RunResult) -> Figure {
 /// node ringed in its class's colour.
 fn usage_graph(result: &RunResult) -> Figure {
     let n = result.shapes.len();
-    let usage = result.improvement.usage();
+    let (usage, _) = result.usage();
     let graph = UsageGraph::new(
         "Most-used original maps (usage.dot; cf. paper Fig. 7c)",
         result.names(),
