@@ -124,6 +124,10 @@ struct Problem2 {
     rows: Vec<([usize; 3], f64)>,
 }
 
+/// The most variables for which a failed native solve falls back to Clarabel: its KKT system
+/// grows with the rows, and past a few thousand pairs with maps it would take hours.
+const CLARABEL_FALLBACK_MAX: usize = 5_000;
+
 impl Problem2 {
     /// The LP for the triangle costs `triangles`, and the edge `(i, j)`, i < j, of each
     /// variable, in increasing order.
@@ -163,11 +167,14 @@ impl Problem2 {
         if solver == LpSolver::Native {
             let selected: Vec<([usize; 3], f64)> = rows.iter().map(|&r| self.rows[r]).collect();
             // The interior point stops only at a certified optimum; should its Newton systems
-            // ever break down (not seen on DTW instances, but possible on degenerate tiny
-            // ones), Clarabel solves the same rows instead.
+            // break down early (not seen on DTW instances, but possible on degenerate tiny
+            // ones), Clarabel solves the same rows instead, where it can in reasonable time.
             return match ipm::solve(&self.weights, &selected, &ipm::IpmOptions::default()) {
                 Ok(solution) => Ok(solution.x),
-                Err(_) => self.solve(rows, LpSolver::Clarabel),
+                Err(_) if self.weights.len() <= CLARABEL_FALLBACK_MAX => {
+                    self.solve(rows, LpSolver::Clarabel)
+                }
+                Err(error) => Err(error),
             };
         }
         let mut vars = ProblemVariables::new();

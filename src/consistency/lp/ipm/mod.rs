@@ -337,105 +337,138 @@ pub(crate) fn solve(
         let feasible = pinf <= options.tolerance && dinf <= options.tolerance;
         let stalled = gap <= 10.0 * options.tolerance && gap > 0.5 * previous_gap;
         previous_gap = gap;
+        let solution = |k: &Work, normal: &Normal| IpmSolution {
+            x: k.x.iter().map(|x| x * b_scale).collect(),
+            y: k.y.iter().map(|y| y * w_scale).collect(),
+            iterations: iteration,
+            sparse: normal.sparse.is_some(),
+            partials: normal.partials,
+            jacobis: normal.jacobis,
+        };
         if feasible && (gap <= options.tolerance || stalled) {
-            return Ok(IpmSolution {
-                x: k.x.iter().map(|x| x * b_scale).collect(),
-                y: k.y.iter().map(|y| y * w_scale).collect(),
-                iterations: iteration,
-                sparse: normal.sparse.is_some(),
-                partials: normal.partials,
-                jacobis: normal.jacobis,
-            });
+            return Ok(solution(&k, &normal));
         }
-        // Normal matrix.
-        for r in 0..m {
-            k.d[r] = k.y[r] / k.s[r];
-        }
-        for e in 0..nv {
-            k.diag[e] = k.z[e] / k.x[e];
-        }
-        normal.factor(&lp, &k.d, &k.diag)?;
-
-        // Predictor: the affine-scaling direction.
-        for e in 0..nv {
-            k.rxz[e] = -k.x[e] * k.z[e];
-        }
-        for r in 0..m {
-            k.rsy[r] = -k.s[r] * k.y[r];
-        }
-        direction(&lp, &mut k, &mut normal, mu, false)?;
-        let alpha_p = max_step(&k.x, &k.ax).min(max_step(&k.s, &k.as_));
-        let alpha_d = max_step(&k.z, &k.az).min(max_step(&k.y, &k.ay));
-        let mut mu_aff = 0.0;
-        for e in 0..nv {
-            mu_aff += (k.x[e] + alpha_p * k.ax[e]) * (k.z[e] + alpha_d * k.az[e]);
-        }
-        for r in 0..m {
-            mu_aff += (k.s[r] + alpha_p * k.as_[r]) * (k.y[r] + alpha_d * k.ay[r]);
-        }
-        mu_aff /= total;
-        let sigma = (mu_aff / mu).powi(3).min(1.0);
-
-        // Corrector: centring plus the second-order term of the predictor.
-        for e in 0..nv {
-            k.rxz[e] = sigma * mu - k.x[e] * k.z[e] - k.ax[e] * k.az[e];
-        }
-        for r in 0..m {
-            k.rsy[r] = sigma * mu - k.s[r] * k.y[r] - k.as_[r] * k.ay[r];
-        }
-        direction(&lp, &mut k, &mut normal, mu, true)?;
-        let (mut alpha_p, mut alpha_d) = k.max_steps();
-        // Gondzio's centrality correctors: aim at a somewhat longer step, push the products
-        // that step would leave far outside [0.1, 10] σμ back into that box, and keep the
-        // corrected direction while it lengthens the step. Each costs one solve with the
-        // factor already at hand.
-        for _ in 0..options.correctors {
-            if alpha_p.min(alpha_d) >= 1.0 {
-                break;
+        if let Err(error) = newton_step(&lp, &mut k, &mut normal, mu, options) {
+            // Far into the iteration M's condition grows as 1/μ; should a Newton system break
+            // down there (seen once, at 138,000 variables, a gap of 2e-7), the iterate in hand
+            // is kept when it is feasible and within NEAR_OPTIMAL_GAP of the optimum.
+            if feasible && gap <= NEAR_OPTIMAL_GAP {
+                return Ok(solution(&k, &normal));
             }
-            let trial_p = (1.5 * alpha_p + 0.2).min(1.0);
-            let trial_d = (1.5 * alpha_d + 0.2).min(1.0);
-            let target = sigma * mu;
-            k.ax.copy_from_slice(&k.dx);
-            k.az.copy_from_slice(&k.dz);
-            k.as_.copy_from_slice(&k.ds);
-            k.ay.copy_from_slice(&k.dy);
-            for e in 0..nv {
-                let v = (k.x[e] + trial_p * k.dx[e]) * (k.z[e] + trial_d * k.dz[e]);
-                k.rxz[e] += centring(v, target);
-            }
-            for r in 0..m {
-                let v = (k.s[r] + trial_p * k.ds[r]) * (k.y[r] + trial_d * k.dy[r]);
-                k.rsy[r] += centring(v, target);
-            }
-            direction(&lp, &mut k, &mut normal, mu, true)?;
-            let (p, d) = k.max_steps();
-            if p + d >= alpha_p + alpha_d + 0.02 {
-                (alpha_p, alpha_d) = (p, d);
-            } else {
-                k.dx.copy_from_slice(&k.ax);
-                k.dz.copy_from_slice(&k.az);
-                k.ds.copy_from_slice(&k.as_);
-                k.dy.copy_from_slice(&k.ay);
-                break;
-            }
-        }
-        let eta = 0.995f64.max(1.0 - mu).min(0.9999);
-        let alpha_p = (eta * alpha_p).min(1.0);
-        let alpha_d = (eta * alpha_d).min(1.0);
-        for e in 0..nv {
-            k.x[e] += alpha_p * k.dx[e];
-            k.z[e] += alpha_d * k.dz[e];
-        }
-        for r in 0..m {
-            k.s[r] += alpha_p * k.ds[r];
-            k.y[r] += alpha_d * k.dy[r];
+            return Err(error);
         }
     }
     Err(Error::Lp(format!(
         "interior point: no convergence in {} iterations",
         options.max_iterations
     )))
+}
+
+/// A relative duality gap at which a feasible iterate is kept as the optimum should the next
+/// Newton system break down ([`solve`]): the LP's costs are then right to about 1e-6 of their
+/// scale, where the paths that use them tie within 1e-9 of the largest cost.
+const NEAR_OPTIMAL_GAP: f64 = 1e-6;
+
+/// One iteration of Mehrotra's predictor-corrector with Gondzio's correctors from the iterate
+/// in `k`, at complementarity `mu`: factorises M, finds the direction and takes the step.
+///
+/// # Errors
+/// [`Error::Lp`] when M cannot be factorised or a direction is not finite; the iterate is then
+/// left as it was.
+fn newton_step(
+    lp: &Scaled,
+    k: &mut Work,
+    normal: &mut Normal,
+    mu: f64,
+    options: &IpmOptions,
+) -> Result<()> {
+    let (nv, m) = (lp.w.len(), lp.b.len());
+    let total = (nv + m) as f64;
+    // Normal matrix.
+    for r in 0..m {
+        k.d[r] = k.y[r] / k.s[r];
+    }
+    for e in 0..nv {
+        k.diag[e] = k.z[e] / k.x[e];
+    }
+    normal.factor(lp, &k.d, &k.diag)?;
+
+    // Predictor: the affine-scaling direction.
+    for e in 0..nv {
+        k.rxz[e] = -k.x[e] * k.z[e];
+    }
+    for r in 0..m {
+        k.rsy[r] = -k.s[r] * k.y[r];
+    }
+    direction(lp, k, normal, mu, false)?;
+    let alpha_p = max_step(&k.x, &k.ax).min(max_step(&k.s, &k.as_));
+    let alpha_d = max_step(&k.z, &k.az).min(max_step(&k.y, &k.ay));
+    let mut mu_aff = 0.0;
+    for e in 0..nv {
+        mu_aff += (k.x[e] + alpha_p * k.ax[e]) * (k.z[e] + alpha_d * k.az[e]);
+    }
+    for r in 0..m {
+        mu_aff += (k.s[r] + alpha_p * k.as_[r]) * (k.y[r] + alpha_d * k.ay[r]);
+    }
+    mu_aff /= total;
+    let sigma = (mu_aff / mu).powi(3).min(1.0);
+
+    // Corrector: centring plus the second-order term of the predictor.
+    for e in 0..nv {
+        k.rxz[e] = sigma * mu - k.x[e] * k.z[e] - k.ax[e] * k.az[e];
+    }
+    for r in 0..m {
+        k.rsy[r] = sigma * mu - k.s[r] * k.y[r] - k.as_[r] * k.ay[r];
+    }
+    direction(lp, k, normal, mu, true)?;
+    let (mut alpha_p, mut alpha_d) = k.max_steps();
+    // Gondzio's centrality correctors: aim at a somewhat longer step, push the products
+    // that step would leave far outside [0.1, 10] σμ back into that box, and keep the
+    // corrected direction while it lengthens the step. Each costs one solve with the
+    // factor already at hand.
+    for _ in 0..options.correctors {
+        if alpha_p.min(alpha_d) >= 1.0 {
+            break;
+        }
+        let trial_p = (1.5 * alpha_p + 0.2).min(1.0);
+        let trial_d = (1.5 * alpha_d + 0.2).min(1.0);
+        let target = sigma * mu;
+        k.ax.copy_from_slice(&k.dx);
+        k.az.copy_from_slice(&k.dz);
+        k.as_.copy_from_slice(&k.ds);
+        k.ay.copy_from_slice(&k.dy);
+        for e in 0..nv {
+            let v = (k.x[e] + trial_p * k.dx[e]) * (k.z[e] + trial_d * k.dz[e]);
+            k.rxz[e] += centring(v, target);
+        }
+        for r in 0..m {
+            let v = (k.s[r] + trial_p * k.ds[r]) * (k.y[r] + trial_d * k.dy[r]);
+            k.rsy[r] += centring(v, target);
+        }
+        direction(lp, k, normal, mu, true)?;
+        let (p, d) = k.max_steps();
+        if p + d >= alpha_p + alpha_d + 0.02 {
+            (alpha_p, alpha_d) = (p, d);
+        } else {
+            k.dx.copy_from_slice(&k.ax);
+            k.dz.copy_from_slice(&k.az);
+            k.ds.copy_from_slice(&k.as_);
+            k.dy.copy_from_slice(&k.ay);
+            break;
+        }
+    }
+    let eta = 0.995f64.max(1.0 - mu).min(0.9999);
+    let alpha_p = (eta * alpha_p).min(1.0);
+    let alpha_d = (eta * alpha_d).min(1.0);
+    for e in 0..nv {
+        k.x[e] += alpha_p * k.dx[e];
+        k.z[e] += alpha_d * k.dz[e];
+    }
+    for r in 0..m {
+        k.s[r] += alpha_p * k.ds[r];
+        k.y[r] += alpha_d * k.dy[r];
+    }
+    Ok(())
 }
 
 /// A primal and dual feasible interior start: x = 1 covers every scaled row (b ≤ 1 < 3) with
