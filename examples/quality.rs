@@ -3,11 +3,14 @@
 //! configuration, where its errors are and what the LP does with them (docs/quality.md).
 //!
 //! ```text
-//! cargo run --release --example quality -- [--points 256] [--out DIR] [--only NAME,...] [--trust-grid] COLLECTION...
+//! cargo run --release --example quality -- [--points 256] [--out DIR] [--only NAME,...] [--trust-grid] [--dump FILE] COLLECTION...
 //! ```
 //!
 //! `--only` runs only the named configurations (as the tables spell them). `--trust-grid` also
 //! scores the flags of `shapes.csv` under a grid of [`TrustOptions`] on the defaults' runs.
+//! `--dump FILE` writes the defaults' evidence per final map (its errors, its pair's second
+//! solution, its disagreement, how far the optimization moved it, its DTW cost) and, on
+//! `#shape` lines, each shape's trust, for analysing the flags outside.
 //!
 //! The flags are scored against the truth: recall is the share of wrong final maps that touch
 //! a flagged shape, precision the share of flagged shapes that have wrong maps (at least a
@@ -27,7 +30,9 @@ use contourmaps::render::{category, cumulative, LineChart, Series};
 use contourmaps::{
     load_collection, run, Accuracy, AlignOptions, ElasticOptions, Features, ImproveOptions,
     LoadOptions, Method, NoProgress, Refine, RunOptions, RunResult, ShapeTrust, TrustOptions,
+    OVERTURNED,
 };
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -162,6 +167,9 @@ fn auc(wrong: &[f64], right: &[f64]) -> f64 {
 struct Row {
     errors_initial: Vec<f64>,
     errors_final: Vec<f64>,
+    /// The final errors had every map touching a flagged shape that the optimization
+    /// overturned kept its DTW map instead (a fallback measured, not adopted).
+    errors_fallback: Vec<f64>,
     labels_initial: Vec<f64>,
     labels_final: Vec<f64>,
     consistency: (f64, f64),
@@ -178,9 +186,26 @@ impl Row {
         };
         let last = result.accuracy.len() - 1;
         let iterations = &result.improvement.iterations;
+        let flagged = |i: usize| result.trust.shapes[i].flagged();
+        let errors_fallback = result.accuracy[last]
+            .iter()
+            .filter_map(|((i, j), a)| {
+                let overturned = result
+                    .trust
+                    .moved
+                    .get(i, j)
+                    .is_some_and(|&d| d >= OVERTURNED);
+                let initial = result.accuracy[0].get(i, j);
+                match initial {
+                    Some(b) if overturned && (flagged(i) || flagged(j)) => error(b, landmarks),
+                    _ => error(a, landmarks),
+                }
+            })
+            .collect();
         Row {
             errors_initial: pick(0, landmarks),
             errors_final: pick(last, landmarks),
+            errors_fallback,
             labels_initial: pick(0, false),
             labels_final: pick(last, false),
             consistency: (
@@ -364,10 +389,10 @@ fn recall_precision(s: (usize, usize, usize, usize)) -> (String, String) {
     (ratio(s.1, s.0), ratio(s.3, s.2))
 }
 
-fn add(
-    a: (usize, usize, usize, usize),
-    b: (usize, usize, usize, usize),
-) -> (usize, usize, usize, usize) {
+/// A flag score ([`flag_score`]).
+type Score = (usize, usize, usize, usize);
+
+fn add(a: Score, b: Score) -> Score {
     (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3)
 }
 
@@ -376,16 +401,16 @@ fn add(
 /// coarse resolution and far distance.
 fn trust_grid() -> Vec<TrustOptions> {
     let mut grid = Vec::new();
-    for ratio in [1.1, 1.2, 1.35, 1.5, 1.75, 2.0] {
-        for share in [0.3, 0.5, 0.7] {
-            for coherence in [0.6, 0.8, 0.9] {
-                for disagreement in [0.02, 0.03, 0.05] {
+    for ratio in [1.35, 1.5, 1.75] {
+        for coherence in [0.7, 0.8, 0.9] {
+            for contested in [0.0, 0.1, 0.2, 0.3] {
+                for unlike in [1.3, 1.5, 2.0] {
                     grid.push(
                         TrustOptions::default()
                             .with_second_solution(ratio)
-                            .with_ambiguous_share(share)
                             .with_coherence(coherence)
-                            .with_disagreement(disagreement),
+                            .with_contested(contested)
+                            .with_unlike(unlike),
                     );
                 }
             }
@@ -394,11 +419,82 @@ fn trust_grid() -> Vec<TrustOptions> {
     grid
 }
 
+/// The flags as they were before the contested share, the unlike flag and the k-fold turns:
+/// every ambiguous shape flagged, one turn only.
+fn earlier_trust() -> TrustOptions {
+    TrustOptions::default()
+        .with_contested(0.0)
+        .with_unlike(f64::MAX)
+        .with_symmetry_orders(1)
+}
+
+/// One row per final map of a run with its evidence: the pair's second solution, the final
+/// map's disagreement with its two-step routes, how far the optimization moved it from the DTW
+/// map (mean distance on the target), the DTW cost, and both maps' errors against the truth.
+fn dump_maps(csv: &mut String, name: &str, result: &RunResult, landmarks: bool) {
+    let (first, last) = (&result.accuracy[0], result.accuracy.last().expect("final"));
+    for (i, t) in result.trust.shapes.iter().enumerate() {
+        let _ = writeln!(
+            csv,
+            "#shape,{name},{i},{},{},{},{},{},{},{},{:?}",
+            result.shapes[i].name,
+            t.ambiguity,
+            t.coherence,
+            t.group,
+            t.disagreement,
+            t.overturned,
+            t.cost_ratio,
+            t.flags
+        );
+    }
+    let finals = result.final_maps();
+    for ((i, j), map) in finals.table().iter() {
+        let Some(initial) = result.initial.get(i, j) else {
+            continue;
+        };
+        let e = |t: &contourmaps::PairTable<Accuracy>| {
+            t.get(i, j)
+                .and_then(|a| error(a, landmarks))
+                .unwrap_or(f64::NAN)
+        };
+        let points = map.len() as u32;
+        let moved = (0..points)
+            .map(|p| result.metrics[j].distance(map.apply(p), initial.apply(p)))
+            .sum::<f64>()
+            / points.max(1) as f64;
+        let second = result.trust.pairs.get(i, j);
+        let cost = result
+            .alignment_costs
+            .as_ref()
+            .and_then(|c| c.get(i, j).copied())
+            .unwrap_or(f64::NAN);
+        let _ = writeln!(
+            csv,
+            "{name},{i},{j},{},{},{},{},{},{},{},{},{moved},{cost}",
+            result.shapes[i].name,
+            result.shapes[j].name,
+            e(first),
+            e(last),
+            second.map_or(f64::NAN, |s| s.ratio),
+            second.map_or(f64::NAN, |s| s.offset),
+            second.map_or(f64::NAN, |s| s.excess),
+            result
+                .trust
+                .disagreements
+                .get(i, j)
+                .copied()
+                .unwrap_or(f64::NAN),
+        );
+    }
+}
+
 /// A shape with no flag.
 fn unflagged() -> ShapeTrust {
     ShapeTrust {
         ambiguity: 0.0,
         coherence: 0.0,
+        overturned: 0.0,
+        cost_ratio: 1.0,
         group: 1,
         disagreement: 0.0,
         flags: Vec::new(),
@@ -437,12 +533,18 @@ fn main() {
     let mut folders = Vec::new();
     let mut only: Option<Vec<String>> = None;
     let mut grid = false;
+    let mut dump: Option<PathBuf> = None;
+    let mut dump_csv = String::from(
+        "collection,i,j,name_i,name_j,error_initial,error_final,ratio,offset,excess,\
+         disagreement,moved,cost\n",
+    );
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--points" => points = it.next().and_then(|v| v.parse().ok()).expect("--points N"),
             "--out" => out = PathBuf::from(it.next().expect("--out DIR")),
             "--trust-grid" => grid = true,
+            "--dump" => dump = Some(PathBuf::from(it.next().expect("--dump FILE"))),
             "--only" => {
                 only = Some(
                     it.next()
@@ -477,7 +579,7 @@ fn main() {
          right_mean_final,label_error_initial,label_error_final,consistency_initial,\
          consistency_final,seconds,front_end,error_median_initial,error_median_final,\
          right_median_initial,right_median_final,wrong_final_maps,wrong_maps_flagged,\
-         shapes_flagged,flagged_with_wrong_maps\n",
+         shapes_flagged,flagged_with_wrong_maps,error_fallback\n",
     );
     let mut analysis_csv = String::from(
         "collection,wrong_maps,triangles_0_wrong,median_cost_0_wrong,triangles_1_wrong,\
@@ -488,6 +590,11 @@ fn main() {
     let mut pooled: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); configs.len()];
     let mut per_config: Vec<Vec<Row>> = (0..configs.len()).map(|_| Vec::new()).collect();
     let mut flags: Vec<(usize, usize, usize, usize)> = vec![(0, 0, 0, 0); configs.len()];
+    let mut earlier_flags = flags.clone();
+    // Per family (the collection's parent folder), the defaults' collections: their mean
+    // errors (DTW, final, with the fallback), flag scores now and as earlier.
+    type FamilyRow = (f64, f64, f64, Score, Score);
+    let mut families: BTreeMap<String, Vec<FamilyRow>> = BTreeMap::new();
     let grid_options = if grid { trust_grid() } else { Vec::new() };
     let mut grid_scores = vec![(0, 0, 0, 0); grid_options.len()];
     println!("| collection | wrong DTW maps | C_γ median, triangles with 0 / 1 / 2 / 3 wrong edges | LP blame AUC | disagreement AUC | first reroutes better / same / worse |");
@@ -565,6 +672,22 @@ fn main() {
                 flag_score(&result, &result.trust.shapes, landmarks)
             };
             flags[c] = add(flags[c], score);
+            let earlier = result.trust.judged(&earlier_trust());
+            let earlier = flag_score(&result, &earlier, landmarks);
+            earlier_flags[c] = add(earlier_flags[c], earlier);
+            if *config == "auto + step penalty 2" {
+                let family = name.split('/').next().unwrap_or("").to_string();
+                families.entry(family).or_default().push((
+                    mean(&row.errors_initial),
+                    mean(&row.errors_final),
+                    mean(&row.errors_fallback),
+                    score,
+                    earlier,
+                ));
+            }
+            if *config == "auto + step penalty 2" && dump.is_some() {
+                dump_maps(&mut dump_csv, &name, &result, landmarks);
+            }
             if *config == "auto + step penalty 2" {
                 for (k, options) in grid_options.iter().enumerate() {
                     let trust = result.trust.judged(options);
@@ -573,7 +696,7 @@ fn main() {
             }
             let _ = writeln!(
                 table,
-                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{config},{},{landmarks},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.errors_final.len(),
                 mean(&row.errors_initial),
                 mean(&row.errors_final),
@@ -596,7 +719,8 @@ fn main() {
                 score.0,
                 score.1,
                 score.2,
-                score.3
+                score.3,
+                mean(&row.errors_fallback)
             );
             pooled[c].0.extend(&row.errors_initial);
             pooled[c].1.extend(&row.errors_final);
@@ -607,17 +731,26 @@ fn main() {
         }
     }
     println!();
-    println!("| configuration | error, DTW maps → final (mean over collections) | part of it from maps ≥ 0.05 | mean error of maps < 0.05 | maps < 0.05 | label error | collections made worse | seconds | flags: recall, precision (shapes flagged) |");
-    println!("|---|---|---|---|---|---|---|---|---|");
-    for (((config, _), rows), score) in configs.iter().zip(&per_config).zip(&flags) {
+    println!("| configuration | error, DTW maps → final (mean over collections) | part of it from maps ≥ 0.05 | mean error of maps < 0.05 | maps < 0.05 | label error | collections made worse | seconds | flags: recall, precision (shapes flagged) | earlier flags: recall, precision (shapes flagged) | flagged shapes' overturned maps kept: final error, collections made worse |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for ((((config, _), rows), score), earlier) in configs
+        .iter()
+        .zip(&per_config)
+        .zip(&flags)
+        .zip(&earlier_flags)
+    {
         let (recall, precision) = recall_precision(*score);
+        let (earlier_recall, earlier_precision) = recall_precision(*earlier);
         let m = |f: &dyn Fn(&Row) -> f64| mean(&rows.iter().map(f).collect::<Vec<_>>());
-        let worse = rows
-            .iter()
-            .filter(|r| mean(&r.errors_final) > 1.02 * mean(&r.errors_initial) + 1e-4)
-            .count();
+        let worse_with = |errors: &dyn Fn(&Row) -> &Vec<f64>| {
+            rows.iter()
+                .filter(|r| mean(errors(r)) > 1.02 * mean(&r.errors_initial) + 1e-4)
+                .count()
+        };
+        let worse = worse_with(&|r| &r.errors_final);
+        let worse_fallback = worse_with(&|r| &r.errors_fallback);
         println!(
-            "| {config} | {:.4} → {:.4} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} | {recall}, {precision} ({}) |",
+            "| {config} | {:.4} → {:.4} | {:.4} → {:.4} | {:.4} → {:.4} | {:.1}% → {:.1}% | {:.3} → {:.3} | {worse} of {} | {:.2} | {recall}, {precision} ({}) | {earlier_recall}, {earlier_precision} ({}) | {:.4}, {worse_fallback} |",
             m(&|r| mean(&r.errors_initial)),
             m(&|r| mean(&r.errors_final)),
             m(&|r| wrong_part(&r.errors_initial, 0.05)),
@@ -631,6 +764,8 @@ fn main() {
             rows.len(),
             m(&|r| r.seconds),
             score.2,
+            earlier.2,
+            m(&|r| mean(&r.errors_fallback)),
         );
     }
     println!();
@@ -654,18 +789,48 @@ fn main() {
             right_median(last, 0.05),
         );
     }
+    if !families.is_empty() {
+        println!();
+        println!("The defaults per family (the collections' parent folder):");
+        println!();
+        println!("| family | collections | DTW → final | ended worse | flags: recall, precision (shapes flagged) | earlier flags | overturned maps of flagged shapes kept: final, ended worse |");
+        println!("|---|---|---|---|---|---|---|");
+        for (family, rows) in &families {
+            let m = |f: &dyn Fn(&FamilyRow) -> f64| mean(&rows.iter().map(f).collect::<Vec<_>>());
+            let worse = |f: &dyn Fn(&FamilyRow) -> f64| {
+                rows.iter().filter(|r| f(r) > 1.02 * r.0 + 1e-4).count()
+            };
+            let sum = |f: &dyn Fn(&FamilyRow) -> Score| rows.iter().map(f).fold((0, 0, 0, 0), add);
+            let (now, before) = (sum(&|r| r.3), sum(&|r| r.4));
+            let shown = |s: Score| {
+                let (recall, precision) = recall_precision(s);
+                format!("{recall} ({}/{}), {precision} ({}/{})", s.1, s.0, s.3, s.2)
+            };
+            println!(
+                "| {family} | {} | {:.4} → {:.4} | {} | {} | {} | {:.4}, {} |",
+                rows.len(),
+                m(&|r| r.0),
+                m(&|r| r.1),
+                worse(&|r| r.1),
+                shown(now),
+                shown(before),
+                m(&|r| r.2),
+                worse(&|r| r.2),
+            );
+        }
+    }
     if grid {
         println!();
-        println!("| second solution | ambiguous share | coherence | disagreement | recall | precision | shapes flagged |");
+        println!("| second solution | coherence | contested | unlike | recall | precision | shapes flagged |");
         println!("|---|---|---|---|---|---|---|");
         for (options, score) in grid_options.iter().zip(&grid_scores) {
             let (recall, precision) = recall_precision(*score);
             println!(
                 "| {} | {} | {} | {} | {recall} | {precision} | {} |",
                 options.second_solution,
-                options.ambiguous_share,
                 options.coherence,
-                options.disagreement,
+                options.contested,
+                options.unlike,
                 score.2
             );
         }
@@ -696,6 +861,9 @@ fn main() {
             );
         }
         chart = chart.with_series(Series::new(*config, category(k), clip(last)));
+    }
+    if let Some(path) = &dump {
+        std::fs::write(path, dump_csv).expect("write --dump file");
     }
     for (file, bytes) in [
         ("quality.csv", table.into_bytes()),

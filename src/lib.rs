@@ -126,7 +126,7 @@ pub use progress::{NoProgress, Progress};
 pub use resample::{resample, Shape};
 pub use trust::{
     assess_trust, settling_landmark, Flag, SecondSolution, ShapeTrust, Trust, TrustOptions,
-    CONGRUENT_EXCESS,
+    CONGRUENT_EXCESS, MAX_SYMMETRY_ORDERS, OVERTURNED,
 };
 
 /// The README's Rust example, compiled and run as a doctest so that it cannot go stale.

@@ -10,12 +10,18 @@
 //! pair and flags three kinds of shapes:
 //!
 //! - **ambiguous**: most of its alignments have a second solution (a symmetry, or a part that
-//!   looks like another part);
+//!   looks like another part), *and* the optimization overturned a fair share of its DTW maps:
+//!   the evidence about it conflicts. An ambiguous shape whose DTW maps the collection kept
+//!   (the pairs chose solutions the collection agrees on) is not flagged: on the families
+//!   measured (`docs/quality.md`) flagging those cost more precision than it gained recall;
 //! - **a group apart**: shapes that match each other unambiguously while every alignment
 //!   between them and the rest of the collection has a second solution: a world in which the
 //!   group is turned against the rest is as consistent as the one the maps settled on (the
 //!   groups are the connected components of the unambiguous alignments; the largest is the
-//!   reference);
+//!   reference); contested as for an ambiguous shape;
+//! - **unlike the rest**: its alignments cost far more than the collection's typical one and
+//!   most have a second solution: a minority design (a twin-boom plane among business jets)
+//!   matched to nothing like it, so no cycle through similar shapes checks its maps;
 //! - **disagreeing**: its final maps disagree with the collection's two-step routes
 //!   ([`crate::consistency::consensus`]): the optimization left them inconsistent.
 //!
@@ -57,6 +63,32 @@ pub struct TrustOptions {
     ///
     /// Default value: 0.8.
     pub coherence: f64,
+    /// The offsets point one way when, for some k from 1 to this, they do as k-fold turns
+    /// (unit vectors e^{2πik·offset}): a k-fold symmetry (a brick, a cross) puts the second
+    /// solutions at multiples of 1/k of the outline, each pair picking one, and at k = 1 they
+    /// cancel. 1 counts only one turn.
+    ///
+    /// Default value: 4.
+    pub symmetry_orders: usize,
+    /// An ambiguous shape, or a group apart, is flagged only when the optimization overturned at
+    /// least this share of its maps (from and to it): moved each at least [`OVERTURNED`] of
+    /// the outline away from its DTW map. A shape whose second solutions no map took, and
+    /// whose DTW maps the collection kept, is left unflagged (its `ambiguity` still says it).
+    ///
+    /// Default value: 0.2.
+    pub contested: f64,
+    /// A shape is unlike the rest when the median cost of its alignments (per point, above the
+    /// step penalty's floor, at the coarse resolution) is at least this many times the median
+    /// over the collection's shapes of the same, and at least
+    /// [`TrustOptions::unlike_ambiguity`] of its alignments are ambiguous.
+    ///
+    /// Default value: 1.5.
+    pub unlike: f64,
+    /// The share of ambiguous alignments a shape unlike the rest must have to be flagged
+    /// ([`TrustOptions::unlike`]).
+    ///
+    /// Default value: 0.7.
+    pub unlike_ambiguity: f64,
     /// A shape is disagreeing when the median disagreement of its final maps with their
     /// two-step routes (a fraction of the outline) is at least this. A wrong map is 0.05 off.
     ///
@@ -77,7 +109,11 @@ impl Default for TrustOptions {
             far: 0.2,
             ambiguous_share: 0.5,
             coherence: 0.8,
+            symmetry_orders: 4,
             disagreement: 0.03,
+            contested: 0.2,
+            unlike: 1.5,
+            unlike_ambiguity: 0.7,
             coarse_points: 64,
         }
     }
@@ -108,9 +144,33 @@ impl TrustOptions {
         self
     }
 
+    /// Sets [`TrustOptions::symmetry_orders`].
+    pub fn with_symmetry_orders(mut self, value: usize) -> Self {
+        self.symmetry_orders = value;
+        self
+    }
+
     /// Sets [`TrustOptions::disagreement`].
     pub fn with_disagreement(mut self, value: f64) -> Self {
         self.disagreement = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::contested`].
+    pub fn with_contested(mut self, value: f64) -> Self {
+        self.contested = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::unlike`].
+    pub fn with_unlike(mut self, value: f64) -> Self {
+        self.unlike = value;
+        self
+    }
+
+    /// Sets [`TrustOptions::unlike_ambiguity`].
+    pub fn with_unlike_ambiguity(mut self, value: f64) -> Self {
+        self.unlike_ambiguity = value;
         self
     }
 
@@ -125,7 +185,8 @@ impl TrustOptions {
     /// # Errors
     /// [`Error::InvalidOption`] for a second-solution factor below 1 or not finite, a far
     /// distance outside (0, 0.5], a share or coherence outside (0, 1] and [0, 1], a negative
-    /// disagreement, or fewer
+    /// disagreement, a contested share or unlike ambiguity outside [0, 1], an unlike factor
+    /// below 1 or not finite, symmetry orders outside 1 … [`MAX_SYMMETRY_ORDERS`], or fewer
     /// than 8 coarse points.
     pub fn validate(&self) -> Result<()> {
         let invalid = |option, reason: String| Err(Error::InvalidOption { option, reason });
@@ -159,6 +220,29 @@ impl TrustOptions {
                 format!("{} is not a fraction ≥ 0", self.disagreement),
             );
         }
+        for (option, value) in [
+            ("TrustOptions::contested", self.contested),
+            ("TrustOptions::unlike_ambiguity", self.unlike_ambiguity),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return invalid(option, format!("{value} is not a share in [0, 1]"));
+            }
+        }
+        if !(self.unlike.is_finite() && self.unlike >= 1.0) {
+            return invalid(
+                "TrustOptions::unlike",
+                format!("{} is not a factor ≥ 1", self.unlike),
+            );
+        }
+        if !(1..=MAX_SYMMETRY_ORDERS).contains(&self.symmetry_orders) {
+            return invalid(
+                "TrustOptions::symmetry_orders",
+                format!(
+                    "{} is not an order from 1 to {MAX_SYMMETRY_ORDERS}",
+                    self.symmetry_orders
+                ),
+            );
+        }
         if self.coarse_points < 8 {
             return invalid(
                 "TrustOptions::coarse_points",
@@ -176,6 +260,9 @@ pub enum Flag {
     Ambiguous,
     /// It belongs to a group that matches itself but is ambiguous against the rest.
     GroupApart,
+    /// Its alignments cost far more than the collection's typical one and most are ambiguous:
+    /// a shape unlike the rest.
+    Unlike,
     /// Its final maps disagree with the two-step routes.
     Disagreeing,
 }
@@ -201,8 +288,15 @@ pub struct ShapeTrust {
     /// [`TrustOptions::second_solution`] of the best.
     pub ambiguity: f64,
     /// How much its ambiguous alignments' second solutions agree on where they turn it
-    /// ([`TrustOptions::coherence`]); 0 when none is ambiguous.
+    /// ([`TrustOptions::coherence`], [`TrustOptions::symmetry_orders`]); 0 when none is
+    /// ambiguous.
     pub coherence: f64,
+    /// The share of its final maps (from and to it, those with a DTW map) that the
+    /// optimization moved at least [`OVERTURNED`] of the outline from their DTW maps.
+    pub overturned: f64,
+    /// The median cost of its alignments over the collection's median of the same
+    /// ([`TrustOptions::unlike`]); 1 when unknown.
+    pub cost_ratio: f64,
     /// Its group: the connected component of the unambiguous alignments it belongs to,
     /// numbered from 1 by size (1 is the largest, the reference).
     pub group: usize,
@@ -232,6 +326,9 @@ pub struct Trust {
     /// Each final map's disagreement with its two-step routes: the median over up to 16
     /// routes of the mean distance between their images, a fraction of the outline.
     pub disagreements: PairTable<f64>,
+    /// Each final map with a DTW map: the mean distance between their images, a fraction of
+    /// the outline (how far the optimization moved it).
+    pub moved: PairTable<f64>,
     /// True when every aligned pair's best alignment is within [`CONGRUENT_EXCESS`] of a
     /// perfect match: the outlines are all one shape up to position, size, rotation and start
     /// point, and the maps say nothing about a collection (often a sign of a wrong input, such
@@ -268,7 +365,13 @@ impl Trust {
     /// thresholds without aligning again. [`TrustOptions::far`] and
     /// [`TrustOptions::coarse_points`] shape the evidence itself and are not re-applied.
     pub fn judged(&self, options: &TrustOptions) -> Vec<ShapeTrust> {
-        judge(self.shapes.len(), &self.pairs, &self.disagreements, options)
+        judge(
+            self.shapes.len(),
+            &self.pairs,
+            &self.disagreements,
+            &self.moved,
+            options,
+        )
     }
 
     /// How many shapes are flagged (`shapes.csv`'s `flagged`, "N shapes to check").
@@ -477,6 +580,41 @@ pub(crate) fn self_ambiguous_signals(
     )
 }
 
+/// A final map is overturned when the optimization moved it at least this far (mean distance
+/// between its images and its DTW map's, a fraction of the outline) from its DTW map: as far
+/// as a wrong map is from the truth.
+pub const OVERTURNED: f64 = 0.05;
+
+/// The largest [`TrustOptions::symmetry_orders`].
+pub const MAX_SYMMETRY_ORDERS: usize = 8;
+
+/// Unit vectors of `offset` as k-fold turns, k = 1 … [`MAX_SYMMETRY_ORDERS`], added to `sum`.
+fn add_turn(sum: &mut Turns, offset: f64) {
+    for (k, (c, s)) in sum.0.iter_mut().enumerate() {
+        let angle = std::f64::consts::TAU * (k + 1) as f64 * offset;
+        *c += angle.cos();
+        *s += angle.sin();
+    }
+    sum.1 += 1;
+}
+
+/// Summed unit vectors per symmetry order, and how many offsets were added.
+#[derive(Debug, Clone, Copy, Default)]
+struct Turns([(f64, f64); MAX_SYMMETRY_ORDERS], usize);
+
+impl Turns {
+    /// The longest mean vector over the orders 1 … `orders`; 0 with no offsets.
+    fn coherence(&self, orders: usize) -> f64 {
+        if self.1 == 0 {
+            return 0.0;
+        }
+        self.0[..orders.clamp(1, MAX_SYMMETRY_ORDERS)]
+            .iter()
+            .map(|&(c, s)| (c * c + s * s).sqrt() / self.1 as f64)
+            .fold(0.0, f64::max)
+    }
+}
+
 /// Two-step routes through at most this many shapes judge a map's disagreement: enough for a
 /// stable median, and the cost stays n² · 16 · N however large the collection.
 const ROUTES: usize = 16;
@@ -489,6 +627,7 @@ fn judge(
     n: usize,
     pairs: &PairTable<SecondSolution>,
     disagreements: &PairTable<f64>,
+    moved: &PairTable<f64>,
     options: &TrustOptions,
 ) -> Vec<ShapeTrust> {
     let solved: Vec<((usize, usize), SecondSolution)> = pairs
@@ -534,44 +673,48 @@ fn judge(
         .collect();
     let reference = order.first().map_or(0, |&(_, s)| s);
     // Where the second solutions turn each shape, seen on its own outline (the offset of
-    // the pair into it), summed as unit vectors: per shape, and per group against the reference.
-    let unit = |offset: f64| {
-        let angle = std::f64::consts::TAU * offset;
-        (angle.cos(), angle.sin())
-    };
-    let mut turn = vec![(0.0, 0.0, 0usize); n];
-    let mut group_turn: BTreeMap<usize, (f64, f64, usize, usize)> = BTreeMap::new();
+    // the pair into it), summed as unit vectors: per shape, and per group against the reference
+    // (with the group's alignments to the reference counted).
+    let mut turn = vec![Turns::default(); n];
+    let mut group_turn: BTreeMap<usize, (Turns, usize)> = BTreeMap::new();
     let reference_root = order.first().map_or(0, |&(r, _)| r);
     for &((i, j), solution) in &solved {
         for (from, to) in [(i, j), (j, i)] {
             let into = table.get(from, to).expect("both ways stored");
             let apart = roots[to] != reference_root && roots[from] == reference_root;
             if apart {
-                let entry = group_turn.entry(roots[to]).or_default();
-                entry.3 += 1;
+                group_turn.entry(roots[to]).or_default().1 += 1;
             }
             if !ambiguous(&solution) {
                 continue;
             }
-            let (c, s) = unit(into.offset);
-            turn[to].0 += c;
-            turn[to].1 += s;
-            turn[to].2 += 1;
+            add_turn(&mut turn[to], into.offset);
             if apart {
-                let entry = group_turn.entry(roots[to]).or_default();
-                entry.0 += c;
-                entry.1 += s;
-                entry.2 += 1;
+                add_turn(&mut group_turn.entry(roots[to]).or_default().0, into.offset);
             }
         }
     }
-    let length = |(c, s, k): (f64, f64, usize)| {
-        if k == 0 {
-            0.0
-        } else {
-            (c * c + s * s).sqrt() / k as f64
+    // The share of each shape's maps the optimization overturned.
+    let mut overturned = vec![(0usize, 0usize); n];
+    for ((i, j), &d) in moved.iter() {
+        for k in [i, j] {
+            overturned[k].0 += (d >= OVERTURNED) as usize;
+            overturned[k].1 += 1;
         }
-    };
+    }
+    // Each shape's median alignment cost, over the collection's median of those.
+    let mut costs: Vec<Vec<f64>> = vec![Vec::new(); n];
+    for &((i, j), solution) in &solved {
+        if solution.excess.is_finite() {
+            costs[i].push(solution.excess);
+            costs[j].push(solution.excess);
+        }
+    }
+    let own_cost: Vec<Option<f64>> = costs
+        .iter_mut()
+        .map(|c| (!c.is_empty()).then(|| median(c)))
+        .collect();
+    let typical = median(&mut own_cost.iter().flatten().copied().collect::<Vec<_>>());
     (0..n)
         .map(|i| {
             let (amb, total) = degree[i];
@@ -585,23 +728,35 @@ fn judge(
                 .copied()
                 .collect();
             let disagreement = median(&mut own);
-            let coherence = length(turn[i]);
+            let coherence = turn[i].coherence(options.symmetry_orders);
+            let overturned = overturned[i].0 as f64 / overturned[i].1.max(1) as f64;
+            let contested = overturned >= options.contested;
+            let cost_ratio = match own_cost[i] {
+                Some(c) if typical > 0.0 => c / typical,
+                _ => 1.0,
+            };
             let mut flags = Vec::new();
             // A group other than the reference is apart from it when most of its alignments to
             // the reference are ambiguous, all turning the group the same way: the world in
             // which the group is turned is as consistent. (Everything ambiguous leaves only
             // single shapes, and then each is judged on its own.)
-            let apart = group_turn.get(&roots[i]).is_some_and(|&(c, s, k, all)| {
-                k as f64 >= options.ambiguous_share * all as f64
-                    && length((c, s, k)) >= options.coherence
+            let apart = group_turn.get(&roots[i]).is_some_and(|&(turns, all)| {
+                turns.1 as f64 >= options.ambiguous_share * all as f64
+                    && turns.coherence(options.symmetry_orders) >= options.coherence
             });
             if group > 1 && size > 1 && reference > 1 && apart {
-                flags.push(Flag::GroupApart);
+                if contested {
+                    flags.push(Flag::GroupApart);
+                }
             } else if total > 0
                 && ambiguity >= options.ambiguous_share
                 && coherence >= options.coherence
+                && contested
             {
                 flags.push(Flag::Ambiguous);
+            }
+            if total > 0 && ambiguity >= options.unlike_ambiguity && cost_ratio >= options.unlike {
+                flags.push(Flag::Unlike);
             }
             if disagreement >= options.disagreement {
                 flags.push(Flag::Disagreeing);
@@ -609,6 +764,8 @@ fn judge(
             ShapeTrust {
                 ambiguity,
                 coherence,
+                overturned,
+                cost_ratio,
                 group,
                 disagreement,
                 flags,
@@ -679,7 +836,18 @@ pub fn assess_trust(
     }
     let disagreements: PairTable<f64> =
         final_maps.par_map(|pair, _| route_disagreement(final_maps, metrics, pair, ROUTES));
-    let mut trusts = judge(n, &table, &disagreements, options);
+    let mut moved = PairTable::new(n);
+    for ((i, j), map) in final_maps.table().iter() {
+        if let Some(dtw) = initial.get(i, j) {
+            let points = map.len().min(dtw.len()) as u32;
+            let distance = (0..points)
+                .map(|p| metrics[j].distance(map.apply(p), dtw.apply(p)))
+                .sum::<f64>()
+                / points.max(1) as f64;
+            moved.insert(i, j, distance);
+        }
+    }
+    let mut trusts = judge(n, &table, &disagreements, &moved, options);
     // Reasons, with the landmark that would settle each ambiguity.
     let reasons: Vec<String> = (0..n)
         .into_par_iter()
@@ -727,6 +895,7 @@ pub fn assess_trust(
         shapes: trusts,
         pairs: table,
         disagreements,
+        moved,
         congruent,
     }
 }
@@ -752,10 +921,19 @@ fn reason(
             Flag::Ambiguous => format!(
                 "{:.0}% of its alignments have a second solution that costs at most {:.2}× the \
                  best{}, all turning it about the same way (a symmetry, or a part that looks like \
-                 another part); {settle_words}",
+                 another part), and the optimization overturned {:.0}% of its maps; \
+                 {settle_words}",
                 100.0 * trust.ambiguity,
                 options.second_solution,
                 closest.map_or(String::new(), |r| format!(", one only {r:.2}×")),
+                100.0 * trust.overturned,
+            ),
+            Flag::Unlike => format!(
+                "its alignments cost {:.1}× the collection's typical one and {:.0}% of them have \
+                 a second solution: a shape unlike the rest (a minority design), whose maps no \
+                 cycle through similar shapes checks; {settle_words}",
+                trust.cost_ratio,
+                100.0 * trust.ambiguity,
             ),
             Flag::GroupApart => {
                 let size = all.iter().filter(|s| s.group == trust.group).count();
@@ -764,8 +942,10 @@ fn reason(
                     "one of a group of {size} shapes (group {}) that match each other, while \
                      their alignments to the {rest} shapes of group 1 have second solutions that \
                      turn the group one way: the group may be matched the wrong way round to \
-                     the rest, as consistently; {settle_words}",
-                    trust.group
+                     the rest, as consistently (the optimization overturned {:.0}% of its maps); \
+                     {settle_words}",
+                    trust.group,
+                    100.0 * trust.overturned,
                 )
             }
             Flag::Disagreeing => format!(
@@ -806,6 +986,129 @@ mod tests {
             .ratio
             .is_infinite());
         assert!((second.excess - 5.0 / 16.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn turns_see_a_k_fold_symmetry() {
+        let turns = |offsets: &[f64]| {
+            let mut t = Turns::default();
+            for &o in offsets {
+                add_turn(&mut t, o);
+            }
+            t.coherence(4)
+        };
+        assert!((turns(&[0.5, 0.5, 0.5]) - 1.0).abs() < 1e-12);
+        // A four-fold symmetry: each pair picks a quarter, a half or three quarters. At k = 1
+        // they cancel; as four-fold turns they agree.
+        let quarters = [0.25, 0.5, 0.75, 0.25, 0.5, 0.75];
+        assert!((turns(&quarters) - 1.0).abs() < 1e-9);
+        let mut one = Turns::default();
+        for &o in &quarters {
+            add_turn(&mut one, o);
+        }
+        assert!(one.coherence(1) < 0.35);
+        // Offsets spread along the outline agree at no order.
+        assert!(turns(&[0.21, 0.33, 0.47, 0.58, 0.69, 0.8]) < 0.8);
+        assert_eq!(turns(&[]), 0.0);
+    }
+
+    /// Evidence for `n` shapes: every pair's second solution from `solution(i, j)` (seen from
+    /// i; the offset turned round from j), no disagreement, and each final map moved
+    /// `moved(i, j)` from its DTW map.
+    fn evidence(
+        n: usize,
+        solution: impl Fn(usize, usize) -> SecondSolution,
+        moved: impl Fn(usize, usize) -> f64,
+    ) -> (PairTable<SecondSolution>, PairTable<f64>, PairTable<f64>) {
+        let (mut pairs, mut disagreements, mut distances) =
+            (PairTable::new(n), PairTable::new(n), PairTable::new(n));
+        for i in 0..n {
+            for j in (0..n).filter(|&j| j != i) {
+                let s = solution(i.min(j), i.max(j));
+                let offset = if i < j {
+                    s.offset
+                } else {
+                    (1.0 - s.offset) % 1.0
+                };
+                pairs.insert(i, j, SecondSolution { offset, ..s });
+                disagreements.insert(i, j, 0.0);
+                distances.insert(i, j, moved(i, j));
+            }
+        }
+        (pairs, disagreements, distances)
+    }
+
+    #[test]
+    fn an_ambiguous_shape_is_flagged_only_where_its_maps_were_overturned() {
+        let half_turn = |_, _| SecondSolution {
+            ratio: 1.1,
+            offset: 0.5,
+            excess: 1.0,
+        };
+        let options = TrustOptions::default();
+        // Every pair ambiguous, every DTW map kept: ambiguous, but nothing conflicts.
+        let (pairs, dis, moved) = evidence(8, half_turn, |_, _| 0.0);
+        let kept = judge(8, &pairs, &dis, &moved, &options);
+        assert!(kept
+            .iter()
+            .all(|t| t.ambiguity == 1.0 && t.coherence > 0.99 && !t.flagged()));
+        // Shape 0's maps overturned: 14 of its 14 maps, 2 of every other shape's 14.
+        let touches_0 = |i: usize, j: usize| if i == 0 || j == 0 { 0.5 } else { 0.0 };
+        let (pairs, dis, moved) = evidence(8, half_turn, touches_0);
+        let judged = judge(8, &pairs, &dis, &moved, &options);
+        assert_eq!(judged[0].flags, vec![Flag::Ambiguous]);
+        assert_eq!(judged[0].overturned, 1.0);
+        for t in &judged[1..] {
+            assert!((t.overturned - 2.0 / 14.0).abs() < 1e-12);
+            assert!(!t.flagged(), "{t:?}");
+        }
+        // With no contested share required, every ambiguous shape is flagged.
+        let all = judge(
+            8,
+            &pairs,
+            &dis,
+            &moved,
+            &options.clone().with_contested(0.0),
+        );
+        assert!(all.iter().all(|t| t.flags == vec![Flag::Ambiguous]));
+    }
+
+    #[test]
+    fn a_costly_ambiguous_shape_is_unlike_the_rest() {
+        // Shapes 0-6 match each other well and unambiguously; shape 7 matches each of them at
+        // three times the cost, with second solutions scattered along the outline.
+        let solution = |i: usize, j: usize| {
+            if j == 7 {
+                SecondSolution {
+                    ratio: 1.05,
+                    offset: 0.2 + 0.085 * i as f64,
+                    excess: 3.0,
+                }
+            } else {
+                SecondSolution {
+                    ratio: f64::INFINITY,
+                    offset: 0.0,
+                    excess: 1.0,
+                }
+            }
+        };
+        let (pairs, dis, moved) = evidence(8, solution, |_, _| 0.0);
+        let judged = judge(8, &pairs, &dis, &moved, &TrustOptions::default());
+        assert_eq!(judged[7].flags, vec![Flag::Unlike]);
+        assert!((judged[7].cost_ratio - 3.0).abs() < 1e-12);
+        assert_eq!(judged[7].ambiguity, 1.0);
+        for t in &judged[..7] {
+            assert!(!t.flagged(), "{t:?}");
+            assert_eq!(t.cost_ratio, 1.0);
+        }
+        // As costly but unambiguous: nothing to flag.
+        let clear = |i: usize, j: usize| SecondSolution {
+            ratio: f64::INFINITY,
+            ..solution(i, j)
+        };
+        let (pairs, dis, moved) = evidence(8, clear, |_, _| 0.0);
+        let judged = judge(8, &pairs, &dis, &moved, &TrustOptions::default());
+        assert!(judged.iter().all(|t| !t.flagged()));
     }
 
     #[test]

@@ -113,7 +113,7 @@ fn run_writes_every_file_of_the_contract() {
     assert_eq!(header(&out.join("usage.csv")), "source,target,uses");
     assert_eq!(
         header(&out.join("shapes.csv")),
-        "name,class,source,perimeter,points,ambiguity,group,disagreement,flagged,reason"
+        "name,class,source,perimeter,points,ambiguity,group,disagreement,overturned,cost_ratio,flagged,reason"
     );
     let confidence = fs::read_to_string(out.join("confidence.csv")).unwrap();
     assert_eq!(

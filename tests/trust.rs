@@ -1,12 +1,14 @@
 //! The shapes to check (`shapes.csv`'s trust columns, [`contourmaps::assess_trust`]): a
-//! collection of half-turn-symmetric outlines is flagged shape by shape and keeps curvature
-//! under `--features auto`, one without symmetry is not flagged, and a collection of one
-//! outline copied says so.
+//! collection of half-turn-symmetric outlines is ambiguous shape by shape, keeps curvature
+//! under `--features auto` and is flagged where the optimization overturned its maps, one
+//! without symmetry is not flagged, and a collection of one outline copied says so.
 
 mod common;
 
 use common::star;
-use contourmaps::{run, Collection, Features, Flag, InputShape, NoProgress, RunOptions};
+use contourmaps::{
+    run, Collection, Features, Flag, InputShape, NoProgress, RunOptions, TrustOptions,
+};
 
 /// An outline r(t) = 3 + Σ harmonics of 80 vertices, re-started at vertex `start`.
 fn outline(harmonics: &[(f64, f64, f64)], start: usize) -> contourmaps::Contour {
@@ -46,21 +48,40 @@ fn options() -> RunOptions {
 }
 
 #[test]
-fn half_turn_symmetric_outlines_are_all_flagged_and_keep_curvature() {
+fn half_turn_symmetric_outlines_are_ambiguous_keep_curvature_and_are_flagged_where_contested() {
     // Even harmonics only: every outline is its own half-turn, differently in each shape.
-    let shapes = (0..8)
+    let shapes: Vec<_> = (0..8)
         .map(|s| {
             let v = s as f64;
             outline(&[(2.0, 1.0, 0.0), (4.0, 0.25 + 0.03 * v, 0.2 * v)], 7 * s)
         })
         .collect();
-    let result = run(&collection(shapes), &options(), &NoProgress).unwrap();
+    let result = run(&collection(shapes.clone()), &options(), &NoProgress).unwrap();
     let front_end = result.front_end.as_ref().unwrap();
     assert!(front_end.self_ambiguous >= 0.5, "{front_end:?}");
     assert_eq!(front_end.features, Features::Curvature);
+    let contested = TrustOptions::default().contested;
     for trust in &result.trust.shapes {
-        assert!(trust.flagged(), "{trust:?}");
-        assert!(trust.ambiguity >= 0.5, "{trust:?}");
+        assert!(
+            trust.ambiguity >= 0.5 && trust.coherence >= 0.8,
+            "{trust:?}"
+        );
+        // Flagged exactly where the optimization overturned enough of its maps.
+        let overturned = trust.overturned >= contested;
+        assert_eq!(
+            trust.flags.contains(&Flag::Ambiguous),
+            overturned,
+            "{trust:?}"
+        );
+        if overturned {
+            assert!(trust.reason.contains("overturned"), "{}", trust.reason);
+        }
+    }
+    assert!(!result.trust.congruent);
+    // Asking for no contest flags every shape, each with the landmark that would settle it.
+    let all = options().with_trust(TrustOptions::default().with_contested(0.0));
+    let result = run(&collection(shapes), &all, &NoProgress).unwrap();
+    for trust in &result.trust.shapes {
         assert!(trust.flags.contains(&Flag::Ambiguous), "{trust:?}");
         assert!(
             trust.reason.contains("second solution") && trust.reason.contains("landmark"),
@@ -69,7 +90,6 @@ fn half_turn_symmetric_outlines_are_all_flagged_and_keep_curvature() {
         );
     }
     assert_eq!(result.trust.flagged_count(), 8);
-    assert!(!result.trust.congruent);
 }
 
 #[test]

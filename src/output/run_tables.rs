@@ -99,7 +99,9 @@ pub(super) fn write_confidence(
 /// outside a `--recursive` run, the source empty for shapes made in memory), then what the run
 /// says about it ([`crate::assess_trust`]): `ambiguity` (the share of its alignments with a
 /// second solution), `group` (1 the reference), `disagreement` (its final maps' median
-/// distance to their two-step routes), `flagged` (true: check it) and `reason`.
+/// distance to their two-step routes), `overturned` (the share of its maps the optimization
+/// moved off their DTW maps), `cost_ratio` (its alignments' cost over the collection's
+/// typical), `flagged` (true: check it) and `reason`.
 pub(super) fn write_shapes(result: &RunResult, staging: &Staging) -> Result<()> {
     let rows = result
         .shapes
@@ -115,6 +117,8 @@ pub(super) fn write_shapes(result: &RunResult, staging: &Staging) -> Result<()> 
                 t.ambiguity.to_string(),
                 t.group.to_string(),
                 t.disagreement.to_string(),
+                t.overturned.to_string(),
+                t.cost_ratio.to_string(),
                 t.flagged().to_string(),
                 t.reason.clone(),
             ]
@@ -128,6 +132,8 @@ pub(super) fn write_shapes(result: &RunResult, staging: &Staging) -> Result<()> 
         "ambiguity",
         "group",
         "disagreement",
+        "overturned",
+        "cost_ratio",
         "flagged",
         "reason",
     ];

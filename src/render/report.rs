@@ -292,8 +292,10 @@ fn shapes_to_check(result: &RunResult, html: &mut String) {
     let _ = writeln!(html, "<h2>{} {noun} to check</h2>", flagged.len());
     if flagged.is_empty() {
         html.push_str(
-            "<p>No alignment has a second solution nearly as cheap as its best, and the final \
-             maps agree with their two-step routes.</p>\n",
+            "<p>No ambiguous shape had its maps overturned by the optimization, no shape is \
+             unlike the rest, and the final maps agree with their two-step routes \
+             (<code>shapes.csv</code>'s <code>ambiguity</code> says which shapes have second \
+             solutions).</p>\n",
         );
         return;
     }
