@@ -639,6 +639,8 @@ fn recursive_reads_class_subfolders_and_writes_shapes_csv() {
             "ambiguity",
             "group",
             "disagreement",
+            "overturned",
+            "cost_ratio",
             "flagged",
             "reason"
         ]

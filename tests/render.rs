@@ -467,11 +467,16 @@ fn report_inlines_every_picture_and_links_nothing() {
             "{expected} in {written:?}"
         );
     }
-    // The two pairs whose error changed most, plus the requested one unless it is one of them.
+    // The two pairs whose error changed most, one onto each flagged shape not already a target
+    // of those, plus the requested one unless it is one of them.
     let top =
         contourmaps::render::transfer_pairs(&result, &RenderOptions::default().with_transfer(2))
             .unwrap();
-    assert_eq!(top.len(), 2);
+    let flagged: Vec<usize> = (0..result.shapes.len())
+        .filter(|&k| result.trust.shapes[k].flagged())
+        .collect();
+    assert!(top.len() >= 2 && top.len() <= 2 + flagged.len(), "{top:?}");
+    assert!(flagged.iter().all(|&k| top.iter().any(|&(_, t)| t == k)));
     let requested = (3, 0);
     assert_eq!(result.shapes[3].name, "star_3");
     assert_eq!(
@@ -479,7 +484,7 @@ fn report_inlines_every_picture_and_links_nothing() {
             .iter()
             .filter(|w| w.starts_with("transfer/"))
             .count(),
-        if top.contains(&requested) { 2 } else { 3 }
+        top.len() + usize::from(!top.contains(&requested))
     );
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     use base64::Engine;
