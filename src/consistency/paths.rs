@@ -250,6 +250,9 @@ impl Tree {
     }
 }
 
+/// A frontier shape as kept in length order: its length's [`key`] and its number.
+type Entry = (u64, u32);
+
 /// A length as a key that orders like [`f64::total_cmp`].
 fn key(length: f64) -> u64 {
     let bits = length.to_bits();
@@ -284,12 +287,12 @@ pub struct Searcher<'a> {
     touched: Vec<u32>,
     settled: Vec<u32>,
     /// The frontier by (length key, shape).
-    by_length: BTreeSet<(u64, u32)>,
+    by_length: BTreeSet<Entry>,
     /// The window by (edges, shape).
     by_hops: BTreeSet<(u32, u32)>,
     /// The frontier shapes (by length, shape) that are apart from the one before them (see
     /// `select`): the first of them ends the cluster.
-    breaks: BTreeSet<(u64, u32)>,
+    breaks: BTreeSet<Entry>,
     /// The frontier by shape number, for the scan over a general cluster.
     by_shape: ByShape,
     /// The window's bound: the shortest frontier length plus the tolerance, as of the last
@@ -359,8 +362,8 @@ impl<'a> Searcher<'a> {
     }
 
     /// Marks the frontier entry `entry` as a break or not, after `before` in length order.
-    fn mark(&mut self, entry: (u64, u32), before: Option<(u64, u32)>) {
-        let length = |(_, v): (u64, u32)| self.length[v as usize];
+    fn mark(&mut self, entry: Entry, before: Option<Entry>) {
+        let length = |(_, v): Entry| self.length[v as usize];
         if before.is_some_and(|b| self.apart(length(entry), length(b))) {
             self.breaks.insert(entry);
         } else {
@@ -369,7 +372,7 @@ impl<'a> Searcher<'a> {
     }
 
     /// The frontier entries before and after `entry` in length order.
-    fn around(&self, entry: (u64, u32)) -> (Option<(u64, u32)>, Option<(u64, u32)>) {
+    fn around(&self, entry: Entry) -> (Option<Entry>, Option<Entry>) {
         let before = self.by_length.range(..entry).next_back().copied();
         let after = self
             .by_length

@@ -208,13 +208,13 @@ pub fn match_pairs(
 /// ([`crate::front_end::SWITCH_MARGIN`]) it is compared with.
 pub const AUTO_SAMPLE: usize = 20_000;
 
+/// Two shapes `(i, j)`, `i < j`.
+type Pair = (usize, usize);
+
 /// `pairs` split into a fixed random sample of `count` of them, drawn from a seed (the same
 /// sample on every run of the same pairs), and the others, each in the order of `pairs`; all
 /// in the sample when there are at most `count`.
-pub fn auto_sample(
-    pairs: &[(usize, usize)],
-    count: usize,
-) -> (Vec<(usize, usize)>, Vec<(usize, usize)>) {
+pub fn auto_sample(pairs: &[Pair], count: usize) -> (Vec<Pair>, Vec<Pair>) {
     if pairs.len() <= count {
         return (pairs.to_vec(), Vec::new());
     }
