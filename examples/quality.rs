@@ -104,6 +104,15 @@ fn configurations(points: usize) -> Vec<(&'static str, RunOptions)> {
                 align(Features::Auto, 2.0)
                     .with_refine(Refine::Elastic)
                     .with_elastic(ElasticOptions::default().with_warp_check(false)),
+                plain.clone(),
+            ),
+        ),
+        (
+            "auto + step penalty 2 + elastic field",
+            with(
+                align(Features::Auto, 2.0)
+                    .with_refine(Refine::Elastic)
+                    .with_elastic(ElasticOptions::default().with_rotation_field()),
                 plain,
             ),
         ),

@@ -111,6 +111,18 @@ const DEFAULT_BAND: f64 = 0.1;
 /// every point is free in one pass; a third pass changed the error by under 2%.
 const DEFAULT_ALTERNATIONS: usize = 2;
 
+/// σ of [`ElasticOptions::with_rotation_field`], a fraction of the points: 10%, the best of
+/// 5%, 10% and 20% on glyphs and warped outlines (docs/elastic.md).
+const FIELD_SIGMA: f64 = 0.1;
+
+/// The limit of [`ElasticOptions::with_rotation_field`], in degrees: a warp of the families'
+/// strengths turns an edge by up to about this much against the whole outline's rotation.
+const FIELD_LIMIT_DEGREES: f64 = 30.0;
+
+/// Passes of [`ElasticOptions::with_rotation_field`]: the first under one rotation, the
+/// field from the second, each pinned elsewhere; 4 as measured.
+const FIELD_ALTERNATIONS: usize = 4;
+
 /// Settings of the elastic refinement ([`refine_pair`]).
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -136,12 +148,19 @@ pub struct ElasticOptions {
     ///
     /// Default value: true.
     pub warp_check: bool,
-    /// EXPERIMENT: σ of the rotation field, as a fraction of the source's points (0: one
-    /// rotation).
+    /// The width of the *rotation field*, as a fraction of the source's points: 0 lays `b`
+    /// on `a` by one rotation; above 0, from the second pass on, each edge of `a` is matched
+    /// under its own rotation, the Procrustes angle of the previous path's edge pairs near it
+    /// (weighted by a circular Gaussian of σ = this × N edges), so the match follows the
+    /// bends that a warp turns one way here and another there. The score is then no longer
+    /// the SRVF distance (`cost` stays the distance under the one rotation). From 0 to 0.5;
+    /// [`ElasticOptions::with_rotation_field`] sets the measured setting.
     ///
-    /// Default value: 0.
+    /// Default value: 0 (one rotation).
     pub field_sigma: f64,
-    /// EXPERIMENT: the field's largest departure from the global rotation, in radians.
+    /// The rotation field's largest departure from the global rotation, in radians (each
+    /// edge's angle is clamped to it), from 0 to π; no effect while
+    /// [`ElasticOptions::field_sigma`] is 0.
     ///
     /// Default value: 0.
     pub field_limit: f64,
@@ -172,11 +191,21 @@ impl ElasticOptions {
         self
     }
 
-    /// EXPERIMENT: sets the rotation field.
+    /// Sets [`ElasticOptions::field_sigma`] and [`ElasticOptions::field_limit`] (radians).
     pub fn with_field(mut self, sigma: f64, limit: f64) -> Self {
         self.field_sigma = sigma;
         self.field_limit = limit;
         self
+    }
+
+    /// The rotation field as measured (`--refine elastic-field`): σ = 10% of the points,
+    /// within ±30°, over 4 passes. Against
+    /// one rotation it lowers the final right maps' error on warped outlines and glyphs
+    /// (by 6–10%) and raises it a little on planforms, airplanes and font masters
+    /// (docs/elastic.md, "How far from the truth"); it costs twice the time.
+    pub fn with_rotation_field(self) -> Self {
+        self.with_field(FIELD_SIGMA, FIELD_LIMIT_DEGREES.to_radians())
+            .with_alternations(FIELD_ALTERNATIONS)
     }
 
     /// Sets [`ElasticOptions::warp_check`].
@@ -188,12 +217,25 @@ impl ElasticOptions {
     /// Checks the values are usable.
     ///
     /// # Errors
-    /// [`Error::InvalidOption`] for a band outside [0, 0.5] or alternations outside 1..=16.
+    /// [`Error::InvalidOption`] for a band or a field σ outside [0, 0.5], a field limit
+    /// outside [0, π] or alternations outside 1..=16.
     pub fn validate(&self) -> Result<()> {
         if !(0.0..=0.5).contains(&self.band) {
             return Err(Error::InvalidOption {
                 option: "ElasticOptions::band",
                 reason: format!("{} is outside 0..=0.5", self.band),
+            });
+        }
+        if !(0.0..=0.5).contains(&self.field_sigma) {
+            return Err(Error::InvalidOption {
+                option: "ElasticOptions::field_sigma",
+                reason: format!("{} is outside 0..=0.5", self.field_sigma),
+            });
+        }
+        if !(0.0..=std::f64::consts::PI).contains(&self.field_limit) {
+            return Err(Error::InvalidOption {
+                option: "ElasticOptions::field_limit",
+                reason: format!("{} is outside 0..=π", self.field_limit),
             });
         }
         if !(1..=16).contains(&self.alternations) {
@@ -643,7 +685,8 @@ fn path_terms(pass: &Pass) -> impl Iterator<Item = (i64, i64, f64)> + '_ {
     })
 }
 
-/// EXPERIMENT: each edge of `a`'s departure from the global rotation `angle`: the Procrustes
+/// Each edge of `a`'s departure from the global rotation `angle` under the rotation field
+/// ([`ElasticOptions::field_sigma`]): the Procrustes
 /// angle of the path's edge pairs near it (a circular Gaussian of σ = field_sigma · N edges),
 /// clamped to ±field_limit.
 fn rotation_field(

@@ -10,9 +10,9 @@ use contourmaps::output::{
 use contourmaps::render::{check_pair_names, compare_chart, stack_svg, RenderOptions};
 use contourmaps::{
     check_improvable, evaluate, load_collection, read_maps, read_points_folder, run_on_maps,
-    shapes_from_points, write_maps_csv, AlignOptions, Collection, Features, FinalMaps,
-    ImproveOptions, LoadOptions, MapCollection, Method, Metric, MorphometricsOptions, Prepared,
-    Progress, Refine, RunOptions, RunResult, Staging,
+    shapes_from_points, write_maps_csv, AlignOptions, Collection, ElasticOptions, Features,
+    FinalMaps, ImproveOptions, LoadOptions, MapCollection, Method, Metric, MorphometricsOptions,
+    Prepared, Progress, Refine, RunOptions, RunResult, Staging,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -106,7 +106,8 @@ struct InputArgs {
     neighbors: Option<usize>,
     /// Refine each pair's DTW maps once the front end is chosen: `elastic` moves every point
     /// to where the outlines' own shape puts it (the square-root-velocity distance after the
-    /// best rotation, in a band around the DTW path) and writes an elastic_cost column.
+    /// best rotation, in a band around the DTW path) and writes an elastic_cost column;
+    /// `elastic-field` does the same under a rotation field.
     #[arg(long, value_enum, default_value_t = RefineArg::None)]
     refine: RefineArg,
 }
@@ -117,13 +118,17 @@ enum RefineArg {
     None,
     /// The elastic refinement (docs/elastic.md).
     Elastic,
+    /// The elastic refinement under a rotation field (each edge turned by its own
+    /// neighbourhood's rotation, 4 passes): a little more precise on warped outlines, a
+    /// little less on designed ones, twice the time (docs/elastic.md).
+    ElasticField,
 }
 
 impl RefineArg {
     fn refine(self) -> Refine {
         match self {
             RefineArg::None => Refine::None,
-            RefineArg::Elastic => Refine::Elastic,
+            RefineArg::Elastic | RefineArg::ElasticField => Refine::Elastic,
         }
     }
 }
@@ -414,6 +419,10 @@ impl InputArgs {
             .with_step_penalty(self.step_penalty)
             .with_anchors(self.anchors.clone())
             .with_refine(self.refine.refine())
+            .with_elastic(match self.refine {
+                RefineArg::ElasticField => ElasticOptions::default().with_rotation_field(),
+                _ => ElasticOptions::default(),
+            })
     }
 
     fn run_options(&self, improve: ImproveOptions) -> Result<RunOptions> {

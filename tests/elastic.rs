@@ -79,14 +79,25 @@ fn mean_error(map: &ContourMap, truth: &[f64]) -> f64 {
         / truth.len() as f64
 }
 
+/// The refinement under one rotation and under the rotation field.
+fn both_rotations() -> [ElasticOptions; 2] {
+    [
+        ElasticOptions::default(),
+        ElasticOptions::default().with_rotation_field(),
+    ]
+}
+
 #[test]
 fn a_curve_against_itself_refines_to_the_exact_shift() {
     let a = shape("apple", 1, 128).points;
-    for (shift, angle, scale) in [(0, 0.0, 1.0), (37, 2.1, 0.3), (101, -0.8, 7.0)] {
+    for ((shift, angle, scale), options) in [(0, 0.0, 1.0), (37, 2.1, 0.3), (101, -0.8, 7.0)]
+        .into_iter()
+        .flat_map(|case| both_rotations().map(|options| (case, options)))
+    {
         let mut b = a.clone();
         b.rotate_left(shift);
         let b = moved(&b, angle, scale);
-        let alignment = refine(&a, &b, &ElasticOptions::default());
+        let alignment = refine(&a, &b, &options);
         assert!(alignment.cost < 1e-6, "cost {}", alignment.cost);
         assert!(!alignment.reflected);
         let turn = (alignment.rotation + angle).rem_euclid(TAU);
@@ -259,18 +270,21 @@ fn more_alternations_never_cost_more() {
 
 #[test]
 fn invariant_to_start_rotation_scale_and_translation() {
-    for (a, b) in real_pairs(96) {
+    for ((a, b), options) in real_pairs(96)
+        .into_iter()
+        .flat_map(|pair| both_rotations().map(|options| (pair.clone(), options)))
+    {
         let m = b.len() as u32;
-        let base = refine(&a, &b, &ElasticOptions::default());
+        let base = refine(&a, &b, &options);
         let (ab, ba) = base.maps();
         // b turned, scaled, moved: the same maps.
-        let turned = refine(&a, &moved(&b, -2.4, 0.05), &ElasticOptions::default());
+        let turned = refine(&a, &moved(&b, -2.4, 0.05), &options);
         assert_eq!(turned.maps(), (ab.clone(), ba.clone()));
         assert!((turned.cost - base.cost).abs() < 1e-9);
         // b started 29 points later: the same correspondence, renumbered.
         let mut later = b.clone();
         later.rotate_left(29);
-        let (ab2, ba2) = refine(&a, &later, &ElasticOptions::default()).maps();
+        let (ab2, ba2) = refine(&a, &later, &options).maps();
         for i in 0..a.len() as u32 {
             assert_eq!((ab2.apply(i) + 29) % m, ab.apply(i));
         }
@@ -382,18 +396,26 @@ fn same_result_on_one_or_several_threads() {
         .map(|p| curvature(&resample(&Contour::new(p.clone()), 64), 0.01))
         .collect();
     let points: Vec<&[Point2<f64>]> = shapes.iter().map(Vec::as_slice).collect();
-    let run = |threads: usize| {
+    let run = |threads: usize, options: &ElasticOptions| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap()
             .install(|| {
                 let dtw = pairwise(&signals, true);
-                refine_pairs(&points, &dtw.maps, &ElasticOptions::default(), &NoProgress)
+                refine_pairs(&points, &dtw.maps, options, &NoProgress)
             })
     };
-    let (one, three) = (run(1), run(3));
+    let field = ElasticOptions::default().with_rotation_field();
+    let (field_one, field_three) = (run(1, &field), run(3, &field));
+    assert_eq!(field_one.maps, field_three.maps);
+    let (one, three) = (
+        run(1, &ElasticOptions::default()),
+        run(3, &ElasticOptions::default()),
+    );
     assert_eq!(one.maps, three.maps);
+    // The field moves some points that one rotation placed elsewhere.
+    assert_ne!(field_one.maps, one.maps);
     assert_eq!(one.refined, three.refined);
     let bits =
         |costs: &PairTable<f64>| -> Vec<u64> { costs.values().map(|c| c.to_bits()).collect() };
@@ -590,6 +612,14 @@ fn elastic_options_are_checked() {
             ElasticOptions::default().with_alternations(0),
             "ElasticOptions::alternations",
         ),
+        (
+            ElasticOptions::default().with_field(0.6, 0.5),
+            "ElasticOptions::field_sigma",
+        ),
+        (
+            ElasticOptions::default().with_field(0.1, -0.1),
+            "ElasticOptions::field_limit",
+        ),
     ] {
         let error = AlignOptions::default()
             .with_elastic(options)
@@ -601,6 +631,10 @@ fn elastic_options_are_checked() {
         );
     }
     assert!(ElasticOptions::default().validate().is_ok());
+    assert!(ElasticOptions::default()
+        .with_rotation_field()
+        .validate()
+        .is_ok());
 }
 
 #[test]
