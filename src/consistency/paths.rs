@@ -273,7 +273,14 @@ fn key(length: f64) -> u64 {
 /// as short as every other within the tolerance and none shorter by more, so *better* is
 /// "fewer edges" alone and the scan's pick is the window's fewest-edge, lowest-numbered shape:
 /// the first of the second order, found in O(log) instead of a pass over the cluster. Any
-/// other cluster is scanned as the docs say.
+/// other cluster is scanned as the docs say, but from one replacement to the next: its end is
+/// the first *break* (a frontier shape apart from the one before it in length order, kept in
+/// a set), and the next replacement is the first shape after the current pick, in shape
+/// order, within the cluster and better than the pick, found by a segment tree over shape
+/// numbers that keeps each subtree's shortest length and fewest edges and skips every subtree
+/// those rule out: a descent per replacement instead of a sort of the cluster (on warped
+/// copies, where the LP's rounded zeros chain ties wider than the tolerance, clusters held
+/// about 400 shapes).
 #[derive(Debug)]
 pub struct Searcher<'a> {
     trees: &'a PathTrees,

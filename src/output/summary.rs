@@ -182,7 +182,10 @@ pub fn summary_json(
             "features": align.features.name(),
             "step_penalty": align.step_penalty,
             "reflections": align.reflections,
-            "refine": align.refine.name(),
+            "refine": match (align.refine, align.elastic.field_sigma > 0.0) {
+                (crate::Refine::Elastic, true) => "elastic-field",
+                (refine, _) => refine.name(),
+            },
             "neighbors": result.options.neighbors,
             "max_iterations": improve.max_iterations,
             "consistency_threshold": improve.consistency_threshold,

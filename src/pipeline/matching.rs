@@ -202,10 +202,10 @@ pub fn match_pairs(
 /// The default [`AlignOptions::auto_sample`]: past this many pairs, [`Features::Auto`] scores
 /// its candidates on the maps of a fixed random sample of this many pairs ([`auto_sample`])
 /// and aligns the others with the chosen front end only, instead of every pair under every
-/// candidate: at 140,000 pairs (10,400
-/// shapes, `--neighbors 20`) that is 200,000 alignments instead of 420,000. A mean warp
-/// residual over 20,000 maps is already far steadier than the 15% margin
-/// ([`crate::front_end::SWITCH_MARGIN`]) it is compared with.
+/// candidate: at 138,375 pairs (10,400 shapes, `--neighbors 20`) that is 178,375
+/// alignments instead of 415,125 (docs/performance.md). The choice compares the candidates'
+/// mean residuals with a 15% margin ([`crate::front_end::SWITCH_MARGIN`]); a mean over 20,000
+/// maps of one collection estimates its graph's mean far more closely than that.
 pub const AUTO_SAMPLE: usize = 20_000;
 
 /// Two shapes `(i, j)`, `i < j`.
