@@ -48,19 +48,9 @@ const SLIDE_DEGREE: usize = 5;
 /// Harmonics of the sliding field of `--slide`.
 const SLIDE_HARMONICS: usize = 8;
 
-fn mean(x: &[f64]) -> f64 {
-    x.iter().sum::<f64>() / x.len().max(1) as f64
-}
-
-fn median(x: &[f64]) -> f64 {
-    let mut v = x.to_vec();
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        m if m % 2 == 1 => v[m / 2],
-        m => 0.5 * (v[m / 2 - 1] + v[m / 2]),
-    }
-}
+#[path = "common/stats.rs"]
+mod stats;
+use stats::{mean, median};
 
 /// The point of the closed polygon `poly` nearest to `q`, as a fractional vertex index.
 fn project(poly: &[Point2<f64>], q: Point2<f64>) -> f64 {

@@ -55,19 +55,9 @@ const VARIANTS: [&str; 8] = [
     "after-pair",
 ];
 
-fn mean(x: &[f64]) -> f64 {
-    x.iter().sum::<f64>() / x.len().max(1) as f64
-}
-
-fn median(x: &[f64]) -> f64 {
-    let mut v = x.to_vec();
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        m if m % 2 == 1 => v[m / 2],
-        m => 0.5 * (v[m / 2 - 1] + v[m / 2]),
-    }
-}
+#[path = "common/stats.rs"]
+mod stats;
+use stats::{mean, median};
 
 fn right(x: &[f64]) -> Vec<f64> {
     x.iter().copied().filter(|&e| e < 0.05).collect()

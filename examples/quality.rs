@@ -137,19 +137,9 @@ fn error(a: &Accuracy, landmarks: bool) -> Option<f64> {
     }
 }
 
-fn mean(values: &[f64]) -> f64 {
-    values.iter().sum::<f64>() / values.len().max(1) as f64
-}
-
-fn median(values: &[f64]) -> f64 {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        m if m % 2 == 1 => v[m / 2],
-        m => 0.5 * (v[m / 2 - 1] + v[m / 2]),
-    }
-}
+#[path = "common/stats.rs"]
+mod stats;
+use stats::{mean, median};
 
 /// P(score of a random wrong edge > score of a random right one): 1 is perfect blame, 0.5 none;
 /// NaN when either kind is missing.

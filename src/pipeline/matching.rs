@@ -137,19 +137,24 @@ pub fn match_pairs(
     } else {
         let points: Vec<&[Point2<f64>]> =
             shapes.iter().map(|s| s.shape.points.as_slice()).collect();
+        // `pairs` aligned on `signals`, unless asked to stop.
+        let align = |signals: &[Signal], pairs: &[Pair]| -> Result<PairwiseMaps> {
+            let borrowed: Vec<&Signal> = signals.iter().collect();
+            let maps = align_signals(&borrowed, anchors, pairs, options, progress)
+                .map_err(|e| order_error(shapes, options, e))?;
+            if progress.cancelled() {
+                progress.finish();
+                return Err(Error::Cancelled);
+            }
+            Ok(maps)
+        };
         let mut scored: Vec<(Candidate, PairwiseMaps, Vec<Signal>)> = Vec::new();
         for &features in candidates {
             let signals: Vec<Signal> = shapes
                 .iter()
                 .map(|s| Signal::of(&s.shape, features, options.smoothing))
                 .collect();
-            let borrowed: Vec<&Signal> = signals.iter().collect();
-            let maps = align_signals(&borrowed, anchors, &scored_pairs, options, progress)
-                .map_err(|e| order_error(shapes, options, e))?;
-            if progress.cancelled() {
-                progress.finish();
-                return Err(Error::Cancelled);
-            }
+            let maps = align(&signals, &scored_pairs)?;
             let residual = mean_warp_residual(&points, &maps.maps);
             scored.push((Candidate { features, residual }, maps, signals));
         }
@@ -162,13 +167,7 @@ pub fn match_pairs(
         let at = scores.iter().position(|c| c.features == chosen);
         let (_, mut maps, signals) = scored.swap_remove(at.expect("the choice is a candidate"));
         if !rest.is_empty() {
-            let borrowed: Vec<&Signal> = signals.iter().collect();
-            let others = align_signals(&borrowed, anchors, &rest, options, progress)
-                .map_err(|e| order_error(shapes, options, e))?;
-            if progress.cancelled() {
-                progress.finish();
-                return Err(Error::Cancelled);
-            }
+            let others = align(&signals, &rest)?;
             for ((i, j), map) in others.maps.table().iter() {
                 maps.maps.insert(i, j, map.clone())?;
             }
