@@ -125,7 +125,7 @@ struct Problem2 {
 }
 
 /// The most variables for which a failed native solve falls back to Clarabel: its KKT system
-/// grows with the rows, and past a few thousand pairs with maps it would take hours.
+/// grows with the rows: at 138,000 variables it had not finished after 20 minutes.
 const CLARABEL_FALLBACK_MAX: usize = 5_000;
 
 impl Problem2 {

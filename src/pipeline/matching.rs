@@ -228,7 +228,7 @@ pub fn auto_sample(pairs: &[Pair], count: usize) -> (Vec<Pair>, Vec<Pair>) {
         }
     }
     let (sample, rest): (Vec<_>, Vec<_>) = pairs.iter().zip(&chosen).partition(|(_, &c)| c);
-    let strip = |v: Vec<(&(usize, usize), &bool)>| v.into_iter().map(|(&p, _)| p).collect();
+    let strip = |v: Vec<(&Pair, &bool)>| v.into_iter().map(|(&p, _)| p).collect();
     (strip(sample), strip(rest))
 }
 
