@@ -112,8 +112,8 @@ pub use metric::Metric;
 pub use morphometrics::{
     circular_median, procrustes, propagate_labels, propagate_landmarks, semilandmarks,
     Corresponded, Morphometrics, MorphometricsOptions, Pca, Procrustes, Reference,
-    TransferredLabels, TransferredLandmark, GPA_MAX_ITERATIONS, GPA_TOLERANCE, MEDOID_JUDGES,
-    PCA_MAX_COMPONENTS,
+    TransferredLabels, TransferredLandmark, GPA_MAX_ITERATIONS, GPA_TOLERANCE, MEDOID_CANDIDATES,
+    MEDOID_JUDGES, PCA_MAX_COMPONENTS,
 };
 pub use output::{write_run, Staging};
 pub use pairs::PairTable;

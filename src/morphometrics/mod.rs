@@ -82,11 +82,12 @@ impl MorphometricsOptions {
 pub enum Reference {
     /// Named by [`MorphometricsOptions::reference`].
     Given,
-    /// The medoid ([`Corresponded::medoid`]), with each shape's score: the sum of its full
-    /// Procrustes distances to the judges, through its final maps.
+    /// The medoid ([`Corresponded::medoid`]), with each candidate's score: the sum of its
+    /// full Procrustes distances to the judges, through its final maps.
     Medoid {
-        /// Each shape's sum, in shape order (the reference's is the least).
-        scores: Vec<f64>,
+        /// Each shape's sum, in shape order (the reference's is the least); `None` for a
+        /// shape that was not a candidate (past [`MEDOID_CANDIDATES`] shapes).
+        scores: Vec<Option<f64>>,
         /// The shapes the sums run over.
         judges: Vec<usize>,
     },
@@ -125,6 +126,21 @@ pub struct Morphometrics {
 /// in name order: its cost grows as the shapes times the judges, and a few hundred judges
 /// already make the choice stable.
 pub const MEDOID_JUDGES: usize = 128;
+
+/// Past this many shapes the medoid is chosen among this many candidates, evenly spaced in
+/// name order. Scoring a shape of a sparse map graph takes a shortest-path search over the
+/// whole graph (its maps to the judges are composed), so scoring every shape grows as n
+/// times the graph: 3.9 s of writing 1,300 warped outlines (all scored), the largest part.
+pub const MEDOID_CANDIDATES: usize = 2_000;
+
+/// Every index below `n`, or past `most` that many evenly spaced: k · n / most.
+fn evenly_spaced(n: usize, most: usize) -> Vec<usize> {
+    if n <= most {
+        (0..n).collect()
+    } else {
+        (0..most).map(|k| k * n / most).collect()
+    }
+}
 
 /// The full Procrustes distance between `a` and `b` (point lists of equal length): √(1 − ρ²),
 /// ρ the largest correlation over translations, scalings and proper rotations of `b` (with
@@ -229,26 +245,26 @@ impl Corresponded {
     /// sends them to (mirror images allowed where the map reverses orientation), so the shape
     /// that the maps distort least on the way to the others. The sum runs over every other
     /// shape, or past [`MEDOID_JUDGES`] shapes over that many evenly spaced in shape (name)
-    /// order; ties go to the first shape. Returns the medoid, every shape's sum and the judges.
+    /// order; r runs over every shape, or past [`MEDOID_CANDIDATES`] over that many evenly
+    /// spaced; ties go to the first shape. Returns the medoid, every shape's sum (`None` for a
+    /// shape that was no candidate) and the judges.
     ///
     /// # Errors
     /// [`Error::InvalidMaps`] when a map is missing.
     ///
     /// # Complexity
-    /// O(n · J · N) for n shapes, J judges and N points, in parallel over the shapes.
+    /// O(C · J · N) for C candidates, J judges and N points, in parallel over the candidates,
+    /// plus whatever `map` costs (for a sparse graph, one search per candidate and thread).
     pub fn medoid<'a>(
         points: &[&[Point2<f64>]],
         map: &(dyn Fn(usize, usize) -> Result<Cow<'a, ContourMap>> + Sync),
-    ) -> Result<(usize, Vec<f64>, Vec<usize>)> {
+    ) -> Result<(usize, Vec<Option<f64>>, Vec<usize>)> {
         let n = points.len();
-        let judges: Vec<usize> = if n <= MEDOID_JUDGES {
-            (0..n).collect()
-        } else {
-            (0..MEDOID_JUDGES).map(|k| k * n / MEDOID_JUDGES).collect()
-        };
-        let scores: Vec<f64> = (0..n)
-            .into_par_iter()
-            .map(|r| {
+        let judges = evenly_spaced(n, MEDOID_JUDGES);
+        let candidates = evenly_spaced(n, MEDOID_CANDIDATES);
+        let sums: Vec<f64> = candidates
+            .par_iter()
+            .map(|&r| {
                 judges
                     .iter()
                     .filter(|&&j| j != r)
@@ -263,12 +279,16 @@ impl Corresponded {
             })
             .collect::<Result<_>>()?;
         let mut best = 0;
-        for (r, &s) in scores.iter().enumerate() {
-            if s < scores[best] {
-                best = r;
+        for (k, &s) in sums.iter().enumerate() {
+            if s < sums[best] {
+                best = k;
             }
         }
-        Ok((best, scores, judges))
+        let mut scores = vec![None; n];
+        for (&r, &s) in candidates.iter().zip(&sums) {
+            scores[r] = Some(s);
+        }
+        Ok((candidates[best], scores, judges))
     }
 
     /// The generalized Procrustes analysis of the corresponded configurations, the mean in the
@@ -302,6 +322,40 @@ pub fn semilandmarks(points: usize, count: usize, start: usize) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn past_the_candidate_limit_the_medoid_is_the_best_of_evenly_spaced_candidates() {
+        // Shape j bends a circle by a third harmonic of amplitude j / n: the shapes' distances
+        // grow with the difference of their amplitudes, so the middle amplitude (shape n / 2,
+        // itself a candidate) is the medoid of the whole collection and of the candidates.
+        let (n, len) = (MEDOID_CANDIDATES + 500, 12);
+        let shapes: Vec<Vec<Point2<f64>>> = (0..n)
+            .map(|j| {
+                let a = 0.2 * j as f64 / n as f64;
+                (0..len)
+                    .map(|k| {
+                        let t = std::f64::consts::TAU * k as f64 / len as f64;
+                        let r = 1.0 + a * (3.0 * t).cos();
+                        Point2::new(r * t.cos(), r * t.sin())
+                    })
+                    .collect()
+            })
+            .collect();
+        let points: Vec<&[Point2<f64>]> = shapes.iter().map(Vec::as_slice).collect();
+        let identity = ContourMap::new((0..len as u32).collect());
+        let map = |_: usize, _: usize| Ok(Cow::Borrowed(&identity));
+        let (medoid, scores, judges) = Corresponded::medoid(&points, &map).unwrap();
+        assert_eq!(judges.len(), MEDOID_JUDGES);
+        let candidates: Vec<usize> = (0..n).filter(|&r| scores[r].is_some()).collect();
+        assert_eq!(candidates, evenly_spaced(n, MEDOID_CANDIDATES));
+        assert!(scores[4].is_none() && scores[5].is_some());
+        assert_eq!(medoid, n / 2);
+        let best = candidates
+            .iter()
+            .map(|&r| scores[r].unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(scores[medoid], Some(best));
+    }
 
     fn ellipse(n: usize, a: f64, b: f64, start: usize) -> Vec<Point2<f64>> {
         (0..n)
@@ -341,6 +395,10 @@ mod tests {
         let Reference::Medoid { scores, .. } = &c.chosen_by else {
             panic!("the medoid was chosen");
         };
+        let scores: Vec<f64> = scores
+            .iter()
+            .map(|s| s.expect("every shape a candidate"))
+            .collect();
         assert!(scores[1] < scores[0] && scores[1] < scores[2]);
         // Row p of every shape is at the reference's angle of point p.
         for (j, rows) in c.points.iter().enumerate() {

@@ -2,7 +2,7 @@
 //! their Procrustes fit, mean and PCA), `semilandmarks.tps`, and `transferred/` (labels and
 //! landmarks carried to the shapes without them).
 
-use super::{csv_bytes, Staging};
+use super::{csv_bytes, opt, Staging};
 use crate::io::{write_tps, TpsSpecimen};
 use crate::morphometrics::{semilandmarks, Reference};
 use crate::pipeline::RunResult;
@@ -151,7 +151,7 @@ pub(super) fn write_procrustes(result: &RunResult, staging: &Staging) -> Result<
             fit.centroid_sizes[j].to_string(),
             fit.distances[j].to_string(),
             corresponded.reflected[j].to_string(),
-            scores.map_or(String::new(), |s| s[j].to_string()),
+            opt(scores.and_then(|s| s[j])),
         ]
     });
     let header = [
@@ -162,9 +162,9 @@ pub(super) fn write_procrustes(result: &RunResult, staging: &Staging) -> Result<
         "medoid_score",
     ];
     staging.write("corresponded/procrustes.csv", &csv_bytes(&header, rows)?)?;
-    let judges = match &corresponded.chosen_by {
-        Reference::Medoid { judges, .. } => judges.len(),
-        Reference::Given => 0,
+    let (judges, candidates) = match &corresponded.chosen_by {
+        Reference::Medoid { judges, scores } => (judges.len(), scores.iter().flatten().count()),
+        Reference::Given => (0, 0),
     };
     let summary = serde_json::json!({
         "reference": result.shapes[corresponded.reference].name,
@@ -173,6 +173,7 @@ pub(super) fn write_procrustes(result: &RunResult, staging: &Staging) -> Result<
             Reference::Medoid { .. } => "medoid",
         },
         "medoid_judges": judges,
+        "medoid_candidates": candidates,
         "points": fit.mean.len(),
         "gpa_iterations": fit.iterations,
         "gpa_converged": fit.converged,

@@ -99,6 +99,10 @@ pub(crate) struct IpmOptions {
     /// shapes, where every interior-point iteration would factorise for 2–4 minutes on 2 cores
     /// (0.3 s in f32 and 0.6 s in f64 at 4,950 variables, growing as the cube).
     pub dense_limit_bytes: f64,
+    /// From this many variables on, a sparse M's factor is ordered by nested dissection where
+    /// that takes fewer flops than AMD ([`sparse::NESTED_DISSECTION_MIN_VARIABLES`]; lower
+    /// in tests).
+    pub nested_dissection_from: usize,
 }
 
 impl Default for IpmOptions {
@@ -111,6 +115,7 @@ impl Default for IpmOptions {
             allow_partial: true,
             allow_jacobi: true,
             dense_limit_bytes: 16e9,
+            nested_dissection_from: sparse::NESTED_DISSECTION_MIN_VARIABLES,
         }
     }
 }
@@ -135,6 +140,9 @@ pub(crate) struct IpmSolution {
     /// Iterations preconditioned by M's diagonal alone.
     #[allow(dead_code)]
     pub jacobis: usize,
+    /// Whether the sparse factor was in nested-dissection order.
+    #[allow(dead_code)]
+    pub nested_dissection: bool,
 }
 
 /// The scaled LP, with its rows' edges sorted increasingly.
@@ -267,6 +275,7 @@ pub(crate) fn solve(
             sparse: false,
             partials: 0,
             jacobis: 0,
+            nested_dissection: false,
         });
     }
     let w_scale = weights.iter().copied().fold(0.0, f64::max);
@@ -344,6 +353,7 @@ pub(crate) fn solve(
             sparse: normal.sparse.is_some(),
             partials: normal.partials,
             jacobis: normal.jacobis,
+            nested_dissection: normal.sparse.as_ref().is_some_and(|s| s.nested_dissection),
         };
         if feasible && (gap <= options.tolerance || stalled) {
             return Ok(solution(&k, &normal));
@@ -624,6 +634,78 @@ mod tests {
         let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
         assert!(one.sparse);
         assert!(same_bits(&one.x, &two.x));
+    }
+
+    /// Shapes on a `side`³ three-dimensional torus, each joined to its neighbours along the
+    /// axes and across the faces of its cells, the four triangles of every face square, with
+    /// pseudo-random C_γ: a map graph with the geometry of a space (as descriptors of many
+    /// dimensions give), where nested dissection orders M with less fill than AMD
+    /// (2.0 · 10⁸ flops against 4.6 · 10⁸ at side 10).
+    fn torus(side: usize, seed: u64) -> (Vec<f64>, Vec<([usize; 3], f64)>) {
+        let mut next = uniform(seed);
+        let at = |p: [usize; 3]| ((p[2] % side) * side + p[1] % side) * side + p[0] % side;
+        let mut edges = std::collections::BTreeMap::new();
+        let mut edge = |a: usize, b: usize| {
+            let key = (a.min(b), a.max(b));
+            let count = edges.len();
+            *edges.entry(key).or_insert(count)
+        };
+        let mut rows = Vec::new();
+        for z in 0..side {
+            for y in 0..side {
+                for x in 0..side {
+                    for (u, v) in [(0, 1), (0, 2), (1, 2)] {
+                        let corner = |du: usize, dv: usize| {
+                            let mut p = [x, y, z];
+                            p[u] += du;
+                            p[v] += dv;
+                            at(p)
+                        };
+                        let square = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)];
+                        for skip in 0..4 {
+                            let t: Vec<usize> =
+                                (0..4).filter(|&k| k != skip).map(|k| square[k]).collect();
+                            let r = [edge(t[0], t[1]), edge(t[0], t[2]), edge(t[1], t[2])];
+                            rows.push((r, 0.05 + next()));
+                        }
+                    }
+                }
+            }
+        }
+        let mut sums = vec![0.0; edges.len()];
+        for (r, c) in &rows {
+            for &e in r {
+                sums[e] += c;
+            }
+        }
+        (sums.iter().map(|s| 1.0 / s).collect(), rows)
+    }
+
+    #[test]
+    fn nested_dissection_orders_a_plane_like_graph_and_reaches_the_amd_optimum() {
+        let (w, rows) = torus(10, 5);
+        let with = IpmOptions {
+            nested_dissection_from: 0,
+            ..IpmOptions::default()
+        };
+        let on = |threads: usize, options: &IpmOptions| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| solve(&w, &rows, options).unwrap())
+        };
+        let (nd, nd_two) = (on(1, &with), on(2, &with));
+        let amd = on(2, &IpmOptions::default());
+        assert!(nd.sparse && nd.nested_dissection && !amd.nested_dissection);
+        assert!(same_bits(&nd.x, &nd_two.x));
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(&nd.x), objective(&amd.x));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        for (r, c) in &rows {
+            let lhs: f64 = r.iter().map(|&e| nd.x[e]).sum();
+            assert!(lhs >= c - 1e-7, "row {r:?}: {lhs} < {c}");
+        }
     }
 
     /// Every triangle of a complete graph of `n` shapes, with pseudo-random C_γ: the dense

@@ -5,8 +5,9 @@ use super::Scaled;
 use crate::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -22,6 +23,14 @@ const SPARSE_MAX_FILL: f64 = 0.15;
 /// of n shapes has about 4/n of its entries (4% at n = 100), a 20-nearest-neighbour graph of
 /// 1,300 shapes 0.3%.
 const SPARSE_MAX_DENSITY: f64 = 0.02;
+
+/// From this many variables on, a nested-dissection order (multilevel bisection, feral-metis)
+/// is computed beside AMD and the one whose factor takes fewer flops is used. On the first LP
+/// of 10,400 warped MPEG-7 outlines (138,159 variables) AMD's factor takes 1.95 · 10¹¹ flops
+/// and nested dissection's 1.20 · 10¹¹, a factorisation 6.2 s against 3.3 s; at 34,889
+/// variables 1.45 · 10¹⁰ against 0.66 · 10¹⁰. Below, AMD alone: the order is computed once
+/// per solve, and a smaller LP's solution keeps the last bits it has always had.
+pub(crate) const NESTED_DISSECTION_MIN_VARIABLES: usize = 50_000;
 
 /// The lower triangle of M's pattern (AᵀDA + diag for `rows` over `nv` variables) in
 /// compressed columns: column pointers and sorted row indices.
@@ -51,15 +60,116 @@ fn lower_pattern(nv: usize, rows: &[[u32; 3]]) -> (Vec<usize>, Vec<usize>) {
 /// factorisation fails.
 pub(crate) fn normal_fill(nv: usize, rows: &[[u32; 3]]) -> Option<(usize, usize)> {
     let (col_ptr, row_idx) = lower_pattern(nv, rows);
-    let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
-    let symbolic = factorize_symbolic_cholesky(
+    let (symbolic, _) =
+        fill_reducing_symbolic(nv, &col_ptr, &row_idx, NESTED_DISSECTION_MIN_VARIABLES)?;
+    Some((row_idx.len(), symbolic.len_val()))
+}
+
+/// The symbolic Cholesky factorisation of the lower pattern `col_ptr`, `row_idx` in AMD
+/// order, or from `nd_from` variables on (by default [`NESTED_DISSECTION_MIN_VARIABLES`]) in
+/// whichever of AMD and nested dissection needs fewer flops ([`factor_flops`]; AMD on a tie),
+/// and whether that is nested dissection. Deterministic: both orders depend on the pattern
+/// alone (feral-metis with its fixed seed).
+fn fill_reducing_symbolic(
+    nv: usize,
+    col_ptr: &[usize],
+    row_idx: &[usize],
+    nd_from: usize,
+) -> Option<(SymbolicCholesky<usize>, bool)> {
+    let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, col_ptr, None, row_idx);
+    let amd = factorize_symbolic_cholesky(
         pattern,
         Side::Lower,
         SymmetricOrdering::Amd,
         Default::default(),
     )
     .ok()?;
-    Some((row_idx.len(), symbolic.len_val()))
+    if nv < nd_from {
+        return Some((amd, false));
+    }
+    let Some(forward) = nested_dissection(nv, col_ptr, row_idx) else {
+        return Some((amd, false));
+    };
+    let mut inverse = vec![0; nv];
+    for (new, &old) in forward.iter().enumerate() {
+        inverse[old] = new;
+    }
+    let order = PermRef::new_checked(&forward, &inverse, nv);
+    let nd = factorize_symbolic_cholesky(
+        pattern,
+        Side::Lower,
+        SymmetricOrdering::Custom(order),
+        Default::default(),
+    )
+    .ok();
+    match nd {
+        Some(nd) if factor_flops(&nd) < factor_flops(&amd) => Some((nd, true)),
+        _ => Some((amd, false)),
+    }
+}
+
+/// A nested-dissection order (new position → variable) of the graph whose lower triangle is
+/// `col_ptr`, `row_idx` (diagonal included), from feral-metis; `None` when it fails or the
+/// pattern is too large for its 32-bit indices.
+fn nested_dissection(nv: usize, col_ptr: &[usize], row_idx: &[usize]) -> Option<Vec<usize>> {
+    // feral-metis takes the full symmetric pattern without the diagonal.
+    let mut degree = vec![0usize; nv];
+    for col in 0..nv {
+        for &row in &row_idx[col_ptr[col]..col_ptr[col + 1]] {
+            if row != col {
+                degree[row] += 1;
+                degree[col] += 1;
+            }
+        }
+    }
+    let mut full_ptr = Vec::with_capacity(nv + 1);
+    full_ptr.push(0i32);
+    for &d in &degree {
+        let next = *full_ptr.last().expect("starts with 0") as usize + d;
+        full_ptr.push(i32::try_from(next).ok()?);
+    }
+    let mut fill: Vec<usize> = full_ptr[..nv].iter().map(|&p| p as usize).collect();
+    let mut full_idx = vec![0i32; *full_ptr.last().expect("n + 1 entries") as usize];
+    for col in 0..nv {
+        for &row in &row_idx[col_ptr[col]..col_ptr[col + 1]] {
+            if row != col {
+                full_idx[fill[col]] = row as i32;
+                fill[col] += 1;
+                full_idx[fill[row]] = col as i32;
+                fill[row] += 1;
+            }
+        }
+    }
+    for col in 0..nv {
+        full_idx[full_ptr[col] as usize..full_ptr[col + 1] as usize].sort_unstable();
+    }
+    let pattern = feral_metis::CscPattern::new(nv, &full_ptr, &full_idx)?;
+    let order = feral_metis::metis_order(&pattern).ok()?;
+    let order: Vec<usize> = order.into_iter().map(|v| v as usize).collect();
+    // A permutation of the variables, or nothing.
+    let mut seen = vec![false; nv];
+    let valid = order.len() == nv
+        && order
+            .iter()
+            .all(|&v| v < nv && !std::mem::replace(&mut seen[v], true));
+    valid.then_some(order)
+}
+
+/// The flops of a numeric factorisation with `symbolic`: Σ c², c each column's entry count
+/// (supernodal; the simplicial factor of a small matrix counts its entries instead).
+fn factor_flops(symbolic: &SymbolicCholesky<usize>) -> f64 {
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Supernodal(s) => (0..s.n_supernodes())
+            .map(|k| {
+                let width = s.supernode_end()[k] - s.supernode_begin()[k];
+                let below = s.supernode(k).pattern().len();
+                (0..width)
+                    .map(|c| ((width - c + below) as f64).powi(2))
+                    .sum::<f64>()
+            })
+            .sum(),
+        SymbolicCholeskyRaw::Simplicial(_) => symbolic.len_val() as f64,
+    }
 }
 
 /// M = AᵀDA + diag as a sparse matrix with a fixed pattern (two edges are coupled when they
@@ -78,27 +188,31 @@ pub(super) struct SparseNormal {
     symbolic: SymbolicCholesky<usize>,
     factor: Vec<f64>,
     mem: MemBuffer,
+    /// Whether the factor is in nested-dissection order (else AMD).
+    pub(super) nested_dissection: bool,
 }
 
 impl SparseNormal {
     /// The sparse structure of `lp`'s M, when it has enough variables, is sparse itself and
     /// its factor fills in little enough ([`SPARSE_MIN_VARIABLES`], [`SPARSE_MAX_DENSITY`],
-    /// [`SPARSE_MAX_FILL`]).
-    pub(super) fn worth_it(lp: &Scaled, par: Par) -> Option<SparseNormal> {
+    /// [`SPARSE_MAX_FILL`]); nested dissection is weighed against AMD from `nd_from`
+    /// variables on.
+    pub(super) fn worth_it(lp: &Scaled, nd_from: usize, par: Par) -> Option<SparseNormal> {
         let nv = lp.w.len();
         if nv < SPARSE_MIN_VARIABLES {
             return None;
         }
-        Self::build(nv, &lp.rows, SPARSE_MAX_FILL, par)
+        Self::build(nv, &lp.rows, SPARSE_MAX_FILL, nd_from, par)
     }
 
     /// The sparse structure of AᵀDA + diag for these rows over `nv` variables, when M has at
     /// most [`SPARSE_MAX_DENSITY`] of a dense triangle's entries and its factor at most
-    /// `max_fill`.
+    /// `max_fill` (ordered as [`fill_reducing_symbolic`] with `nd_from`).
     pub(super) fn build(
         nv: usize,
         rows: &[[u32; 3]],
         max_fill: f64,
+        nd_from: usize,
         par: Par,
     ) -> Option<SparseNormal> {
         let (col_ptr, row_idx) = lower_pattern(nv, rows);
@@ -106,14 +220,8 @@ impl SparseNormal {
         if row_idx.len() as f64 > SPARSE_MAX_DENSITY * dense_lower {
             return None;
         }
-        let pattern = SymbolicSparseColMatRef::new_checked(nv, nv, &col_ptr, None, &row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern,
-            Side::Lower,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .ok()?;
+        let (symbolic, nested_dissection) =
+            fill_reducing_symbolic(nv, &col_ptr, &row_idx, nd_from)?;
         if symbolic.len_val() as f64 > max_fill * dense_lower {
             return None;
         }
@@ -141,6 +249,7 @@ impl SparseNormal {
             diagonal,
             couplings,
             symbolic,
+            nested_dissection,
         })
     }
 

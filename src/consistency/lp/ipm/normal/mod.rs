@@ -114,7 +114,7 @@ impl Normal {
         let (nv, m) = (lp.w.len(), lp.rows.len());
         let par = Par::rayon(rayon::current_num_threads().max(1));
         let sparse = if allow_sparse {
-            SparseNormal::worth_it(lp, par)
+            SparseNormal::worth_it(lp, options.nested_dissection_from, par)
         } else {
             None
         };

@@ -49,7 +49,7 @@ impl Normal {
             }
         }
         let Some(mut partial) =
-            SparseNormal::build(nv, &self.kept_rows, PARTIAL_MAX_FILL, self.par)
+            SparseNormal::build(nv, &self.kept_rows, PARTIAL_MAX_FILL, usize::MAX, self.par)
         else {
             return false;
         };
