@@ -600,13 +600,7 @@ mod tests {
                 }
             }
         }
-        let mut sums = vec![0.0; n * width];
-        for (r, c) in &rows {
-            for &e in r {
-                sums[e] += c;
-            }
-        }
-        (sums.iter().map(|s| 1.0 / s).collect(), rows)
+        (inverse_row_sums(&rows, n * width), rows)
     }
 
     #[test]
@@ -634,6 +628,22 @@ mod tests {
         let (one, two) = (on_threads(1, &w, &rows), on_threads(2, &w, &rows));
         assert!(one.sparse);
         assert!(same_bits(&one.x, &two.x));
+    }
+
+    /// Σ of the C_γ of the rows each of `nv` edges is in.
+    fn row_sums(rows: &[([usize; 3], f64)], nv: usize) -> Vec<f64> {
+        let mut sums = vec![0.0; nv];
+        for (r, c) in rows {
+            for &e in r {
+                sums[e] += c;
+            }
+        }
+        sums
+    }
+
+    /// The weights of these test LPs: 1 over each edge's [`row_sums`].
+    fn inverse_row_sums(rows: &[([usize; 3], f64)], nv: usize) -> Vec<f64> {
+        row_sums(rows, nv).iter().map(|s| 1.0 / s).collect()
     }
 
     /// Shapes on a `side`³ three-dimensional torus, each joined to its neighbours along the
@@ -672,13 +682,7 @@ mod tests {
                 }
             }
         }
-        let mut sums = vec![0.0; edges.len()];
-        for (r, c) in &rows {
-            for &e in r {
-                sums[e] += c;
-            }
-        }
-        (sums.iter().map(|s| 1.0 / s).collect(), rows)
+        (inverse_row_sums(&rows, edges.len()), rows)
     }
 
     #[test]
@@ -721,12 +725,7 @@ mod tests {
                 }
             }
         }
-        let mut sums = vec![0.0; n * n];
-        for (r, c) in &rows {
-            for &e in r {
-                sums[e] += c;
-            }
-        }
+        let sums = row_sums(&rows, n * n);
         let used: Vec<usize> = (0..n * n).filter(|&e| sums[e] > 0.0).collect();
         let mut index = vec![0; n * n];
         for (v, &e) in used.iter().enumerate() {
