@@ -603,6 +603,22 @@ mod tests {
         (inverse_row_sums(&rows, n * width), rows)
     }
 
+    /// `x` satisfies every row (to 1e-7) and its objective is within 1e-8 of `reference`'s.
+    fn assert_feasible_at_the_optimum(
+        w: &[f64],
+        rows: &[([usize; 3], f64)],
+        x: &[f64],
+        reference: &[f64],
+    ) {
+        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
+        let (a, b) = (objective(x), objective(reference));
+        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
+        for (r, c) in rows {
+            let lhs: f64 = r.iter().map(|&e| x[e]).sum();
+            assert!(lhs >= c - 1e-7, "row {r:?}: {lhs} < {c}");
+        }
+    }
+
     #[test]
     fn sparse_and_dense_factorisations_reach_the_same_optimum() {
         let (w, rows) = ring(300, 5, 7);
@@ -613,13 +629,7 @@ mod tests {
         };
         let dense = solve(&w, &rows, &dense_options).unwrap();
         assert!(sparse.sparse && !dense.sparse);
-        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
-        let (a, b) = (objective(&sparse.x), objective(&dense.x));
-        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
-        for (r, c) in &rows {
-            let lhs: f64 = r.iter().map(|&e| sparse.x[e]).sum();
-            assert!(lhs >= c - 1e-7, "row {r:?}: {lhs} < {c}");
-        }
+        assert_feasible_at_the_optimum(&w, &rows, &sparse.x, &dense.x);
     }
 
     #[test]
@@ -703,13 +713,7 @@ mod tests {
         let amd = on(2, &IpmOptions::default());
         assert!(nd.sparse && nd.nested_dissection && !amd.nested_dissection);
         assert!(same_bits(&nd.x, &nd_two.x));
-        let objective = |x: &[f64]| w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>();
-        let (a, b) = (objective(&nd.x), objective(&amd.x));
-        assert!(((a - b) / b).abs() < 1e-8, "{a} vs {b}");
-        for (r, c) in &rows {
-            let lhs: f64 = r.iter().map(|&e| nd.x[e]).sum();
-            assert!(lhs >= c - 1e-7, "row {r:?}: {lhs} < {c}");
-        }
+        assert_feasible_at_the_optimum(&w, &rows, &nd.x, &amd.x);
     }
 
     /// Every triangle of a complete graph of `n` shapes, with pseudo-random C_γ: the dense
