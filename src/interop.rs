@@ -99,8 +99,8 @@ pub fn maps_csv(maps: &MapCollection, names: &[String]) -> Vec<u8> {
 /// A shape name with a comma, a quote or a line break is quoted as the csv crate quotes it
 /// (and [`read_maps`] reads it back); other names are written as they are. Each name is
 /// encoded once and the rows are formatted by hand, 64 maps at a time in parallel and
-/// written in order, so the bytes are the same on any number of threads: 20,000 maps of 256
-/// points (174 MB) take 0.3 s where the csv crate's per-field writes took 0.85 s.
+/// written in order, so the bytes are the same on any number of threads and the same as
+/// the csv crate's record by record (which took about 2.5 times as long).
 ///
 /// # Errors
 /// Those of `out`.
